@@ -1,0 +1,1 @@
+//! MIT motor-driver protocol, SocketCAN transport and simulated drivers.

@@ -1,0 +1,1 @@
+//! Symmetric DIRCON gait planner.
