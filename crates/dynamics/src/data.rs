@@ -1,0 +1,74 @@
+//! The reusable workspace of the algorithms: allocated once per model, then
+//! overwritten by every call so that no algorithm allocates.
+
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Motion, Scalar, Se3};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
+
+/// Per-call results and scratch space, sized for one model.
+#[derive(Clone, Debug)]
+pub struct Data<T> {
+    /// Placement of each joint in its parent's frame, at the current q.
+    pub li_m_i: Vec<Se3<T>>,
+    /// Placement of each joint in the world.
+    pub o_m_i: Vec<Se3<T>>,
+    /// Placement of each frame in the world.
+    pub o_m_f: Vec<Se3<T>>,
+    /// Spatial velocity of each body, in its joint's frame.
+    pub v: Vec<Motion<T>>,
+    /// Spatial acceleration of each body, in its joint's frame (RNEA and
+    /// ABA include the gravity offset; kinematics does not).
+    pub a: Vec<Motion<T>>,
+    /// Spatial force each body receives from its parent, in its frame.
+    pub f: Vec<Force<T>>,
+    /// Joint torques (RNEA, nonlinear effects, gravity).
+    pub tau: DVector<T>,
+    /// Joint accelerations (ABA).
+    pub ddq: DVector<T>,
+    /// The joint-space mass matrix (CRBA), both triangles filled.
+    pub mass_matrix: DMatrix<T>,
+    /// Composite rigid-body inertias (CRBA).
+    pub composite: Vec<Inertia<T>>,
+    /// Articulated inertias and bias forces (ABA).
+    pub(crate) ia: Vec<Matrix6<T>>,
+    pub(crate) pa: Vec<Vector6<T>>,
+    pub(crate) u_cols: Vec<Matrix6<T>>,
+    pub(crate) d_inv: Vec<Matrix6<T>>,
+    pub(crate) u_tau: Vec<Vector6<T>>,
+    pub(crate) c: Vec<Motion<T>>,
+    /// Centre of mass of the whole robot, its velocity, and its Jacobian
+    /// (3 x nv).
+    pub com: Vector3<T>,
+    pub vcom: Vector3<T>,
+    pub jacobian_com: DMatrix<T>,
+    /// A frame Jacobian (6 x nv), scratch for frame algorithms.
+    pub jacobian: DMatrix<T>,
+}
+
+impl<T: Scalar> Data<T> {
+    pub fn new(model: &Model<T>) -> Self {
+        let n = model.njoints();
+        Self {
+            li_m_i: vec![Se3::identity(); n],
+            o_m_i: vec![Se3::identity(); n],
+            o_m_f: vec![Se3::identity(); model.frames.len()],
+            v: vec![Motion::zero(); n],
+            a: vec![Motion::zero(); n],
+            f: vec![Force::zero(); n],
+            tau: DVector::zeros(model.nv),
+            ddq: DVector::zeros(model.nv),
+            mass_matrix: DMatrix::zeros(model.nv, model.nv),
+            composite: vec![Inertia::zero(); n],
+            ia: vec![Matrix6::zeros(); n],
+            pa: vec![Vector6::zeros(); n],
+            u_cols: vec![Matrix6::zeros(); n],
+            d_inv: vec![Matrix6::zeros(); n],
+            u_tau: vec![Vector6::zeros(); n],
+            c: vec![Motion::zero(); n],
+            com: Vector3::zeros(),
+            vcom: Vector3::zeros(),
+            jacobian_com: DMatrix::zeros(3, model.nv),
+            jacobian: DMatrix::zeros(6, model.nv),
+        }
+    }
+}
