@@ -43,6 +43,30 @@ pub struct Data<T> {
     pub jacobian_com: DMatrix<T>,
     /// A frame Jacobian (6 x nv), scratch for frame algorithms.
     pub jacobian: DMatrix<T>,
+    /// Derivatives of inverse dynamics (tangent space for q).
+    pub dtau_dq: DMatrix<T>,
+    pub dtau_dv: DMatrix<T>,
+    pub dtau_da: DMatrix<T>,
+    pub(crate) deriv: DerivativeWorkspace<T>,
+}
+
+/// World-frame quantities of the analytical derivative pass.
+#[derive(Clone, Debug)]
+pub(crate) struct DerivativeWorkspace<T> {
+    pub ov: Vec<Motion<T>>,
+    pub oa: Vec<Motion<T>>,
+    /// Spatial inertias, then subtree sums (composite inertias).
+    pub y: Vec<Matrix6<T>>,
+    /// The `B` matrices, then their subtree sums.
+    pub b: Vec<Matrix6<T>>,
+    /// Body forces, then subtree sums.
+    pub f: Vec<Force<T>>,
+    /// World-frame motion subspace columns, per velocity coordinate.
+    pub s: Vec<Motion<T>>,
+    pub ys: Vec<Vector6<T>>,
+    pub bts: Vec<Vector6<T>>,
+    /// Joints are in depth-first order: joint `i`'s subtree is `i..end[i]`.
+    pub subtree_end: Vec<usize>,
 }
 
 impl<T: Scalar> Data<T> {
@@ -69,6 +93,33 @@ impl<T: Scalar> Data<T> {
             vcom: Vector3::zeros(),
             jacobian_com: DMatrix::zeros(3, model.nv),
             jacobian: DMatrix::zeros(6, model.nv),
+            dtau_dq: DMatrix::zeros(model.nv, model.nv),
+            dtau_dv: DMatrix::zeros(model.nv, model.nv),
+            dtau_da: DMatrix::zeros(model.nv, model.nv),
+            deriv: DerivativeWorkspace {
+                ov: vec![Motion::zero(); n],
+                oa: vec![Motion::zero(); n],
+                y: vec![Matrix6::zeros(); n],
+                b: vec![Matrix6::zeros(); n],
+                f: vec![Force::zero(); n],
+                s: vec![Motion::zero(); model.nv],
+                ys: vec![Vector6::zeros(); model.nv],
+                bts: vec![Vector6::zeros(); model.nv],
+                subtree_end: subtree_ends(model),
+            },
         }
     }
+}
+
+/// One past the last joint of each joint's subtree, joints being in
+/// depth-first order (as [`crate::build_model`] makes them).
+fn subtree_ends<T: Scalar>(model: &Model<T>) -> Vec<usize> {
+    let n = model.njoints();
+    let mut end: Vec<usize> = (1..=n).collect();
+    for i in (0..n).rev() {
+        if let Some(p) = model.joints[i].parent {
+            end[p] = end[p].max(end[i]);
+        }
+    }
+    end
 }

@@ -1,4 +1,5 @@
-//! Exact first derivatives by forward-mode automatic differentiation.
+//! Exact first derivatives by forward-mode automatic differentiation
+//! (frame kinematics, and a cross-check of the analytical RNEA derivatives).
 //!
 //! The algorithms are generic over the scalar, so running them on dual
 //! numbers (`num_dual::Dual64`) along one tangent direction at a time gives
@@ -78,12 +79,7 @@ fn load(dst: &mut [Dual64], src: &[f64]) {
 
 /// Writes into `out` the configuration `q` moving along tangent direction
 /// `k` at unit rate, as dual numbers.
-pub fn tangent_direction<T: Scalar>(
-    model: &Model<T>,
-    q: &[f64],
-    k: usize,
-    out: &mut [Dual64],
-) {
+pub fn tangent_direction<T: Scalar>(model: &Model<T>, q: &[f64], k: usize, out: &mut [Dual64]) {
     load(out, q);
     for j in &model.joints {
         if k < j.idx_v || k >= j.idx_v + j.kind.nv() {
@@ -123,8 +119,10 @@ fn check(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<()> {
 }
 
 /// The derivatives of inverse dynamics (with optional external forces, in
-/// each joint's frame) into `dtau_dq`, `dtau_dv` and `dtau_da`.
-pub fn rnea_derivatives(
+/// each joint's frame) into `dtau_dq`, `dtau_dv` and `dtau_da`, by dual
+/// numbers: a cross-check of the analytical
+/// [`rnea_derivatives`](crate::rnea_derivatives).
+pub fn rnea_derivatives_ad(
     model: &Model,
     dd: &mut DerivativeData,
     q: &[f64],
@@ -135,7 +133,10 @@ pub fn rnea_derivatives(
     check(model, q, v, a)?;
     for (d, f) in dd.fext.iter_mut().enumerate() {
         *f = match fext {
-            Some(fe) => Force::new(fe[d].linear.map(Dual64::from), fe[d].angular.map(Dual64::from)),
+            Some(fe) => Force::new(
+                fe[d].linear.map(Dual64::from),
+                fe[d].angular.map(Dual64::from),
+            ),
             None => Force::zero(),
         };
     }
@@ -185,23 +186,48 @@ pub fn frame_derivatives(
         forward_kinematics_va(&dd.model, &mut dd.data, &dd.q, &dd.v, &dd.a)?;
         let fk = frame_kinematics(&dd.model, &dd.data, frame)?;
         fill(&mut dd.dpos_dq, k, &fk.position, &Vector3::zeros());
-        fill(&mut dd.dvel_dq, k, &fk.velocity.linear, &fk.velocity.angular);
-        fill(&mut dd.dacc_dq, k, &fk.acceleration.linear, &fk.acceleration.angular);
+        fill(
+            &mut dd.dvel_dq,
+            k,
+            &fk.velocity.linear,
+            &fk.velocity.angular,
+        );
+        fill(
+            &mut dd.dacc_dq,
+            k,
+            &fk.acceleration.linear,
+            &fk.acceleration.angular,
+        );
     }
     load(&mut dd.q, q);
     for k in 0..model.nv {
         dd.v[k].eps = 1.0;
         forward_kinematics_va(&dd.model, &mut dd.data, &dd.q, &dd.v, &dd.a)?;
         let fk = frame_kinematics(&dd.model, &dd.data, frame)?;
-        fill(&mut dd.dvel_dv, k, &fk.velocity.linear, &fk.velocity.angular);
-        fill(&mut dd.dacc_dv, k, &fk.acceleration.linear, &fk.acceleration.angular);
+        fill(
+            &mut dd.dvel_dv,
+            k,
+            &fk.velocity.linear,
+            &fk.velocity.angular,
+        );
+        fill(
+            &mut dd.dacc_dv,
+            k,
+            &fk.acceleration.linear,
+            &fk.acceleration.angular,
+        );
         dd.v[k].eps = 0.0;
     }
     for k in 0..model.nv {
         dd.a[k].eps = 1.0;
         forward_kinematics_va(&dd.model, &mut dd.data, &dd.q, &dd.v, &dd.a)?;
         let fk = frame_kinematics(&dd.model, &dd.data, frame)?;
-        fill(&mut dd.dacc_da, k, &fk.acceleration.linear, &fk.acceleration.angular);
+        fill(
+            &mut dd.dacc_da,
+            k,
+            &fk.acceleration.linear,
+            &fk.acceleration.angular,
+        );
         dd.a[k].eps = 0.0;
     }
     Ok(())

@@ -56,13 +56,22 @@ fn double_pendulum_matches_closed_form() {
     );
     let model = build_model(&urdf, RootJoint::Fixed, &[]).unwrap();
     let mut data = Data::new(&model);
-    for &(t1, t2, d1, d2) in &[(0.3, -0.7, 1.2, -0.4), (-1.0, 1.3, -2.0, 0.5), (0.0, 0.0, 0.7, 0.9)] {
+    for &(t1, t2, d1, d2) in &[
+        (0.3, -0.7, 1.2, -0.4),
+        (-1.0, 1.3, -2.0, 0.5),
+        (0.0, 0.0, 0.7, 0.9),
+    ] {
         let (s2, cs2) = (f64::sin(t2), f64::cos(t2));
         let m11 = i1 + i2 + m1 * c1 * c1 + m2 * (l1 * l1 + c2 * c2 + 2.0 * l1 * c2 * cs2);
         let m12 = i2 + m2 * (c2 * c2 + l1 * c2 * cs2);
         let m22 = i2 + m2 * c2 * c2;
         let mm = crba(&model, &mut data, &[t1, t2]).unwrap().clone();
-        for (got, want) in [(mm[(0, 0)], m11), (mm[(0, 1)], m12), (mm[(1, 0)], m12), (mm[(1, 1)], m22)] {
+        for (got, want) in [
+            (mm[(0, 0)], m11),
+            (mm[(0, 1)], m12),
+            (mm[(1, 0)], m12),
+            (mm[(1, 1)], m22),
+        ] {
             assert!((got - want).abs() < 1e-12, "{got} vs {want}");
         }
         let k = m2 * l1 * c2 * s2;
@@ -70,12 +79,22 @@ fn double_pendulum_matches_closed_form() {
         let g2 = m2 * G * c2 * (t1 + t2).sin();
         let h1 = -k * (2.0 * d1 * d2 + d2 * d2) + g1;
         let h2 = k * d1 * d1 + g2;
-        let h = nonlinear_effects(&model, &mut data, &[t1, t2], &[d1, d2]).unwrap().clone();
-        assert!((h[0] - h1).abs() < 1e-12 && (h[1] - h2).abs() < 1e-12, "{h} vs {h1} {h2}");
+        let h = nonlinear_effects(&model, &mut data, &[t1, t2], &[d1, d2])
+            .unwrap()
+            .clone();
+        assert!(
+            (h[0] - h1).abs() < 1e-12 && (h[1] - h2).abs() < 1e-12,
+            "{h} vs {h1} {h2}"
+        );
         let tau = [0.4, -0.2];
-        let acc = aba(&model, &mut data, &[t1, t2], &[d1, d2], &tau).unwrap().clone();
+        let acc = aba(&model, &mut data, &[t1, t2], &[d1, d2], &tau)
+            .unwrap()
+            .clone();
         let rhs = nalgebra::Vector2::new(tau[0] - h1, tau[1] - h2);
-        let want = nalgebra::Matrix2::new(m11, m12, m12, m22).try_inverse().unwrap() * rhs;
+        let want = nalgebra::Matrix2::new(m11, m12, m12, m22)
+            .try_inverse()
+            .unwrap()
+            * rhs;
         assert!((acc[0] - want[0]).abs() < 1e-10 && (acc[1] - want[1]).abs() < 1e-10);
     }
 }

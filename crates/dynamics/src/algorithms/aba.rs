@@ -127,7 +127,11 @@ fn aba_impl<'d, T: Scalar>(
             _ => {
                 let qdd = (data.u_tau[i][0] - u.column(0).dot(&a_in)) * data.d_inv[i][(0, 0)];
                 data.ddq[j.idx_v] = qdd;
-                let s = j.kind.axis_motion().map(|m| m.to_vector()).unwrap_or_else(Vector6::zeros);
+                let s = j
+                    .kind
+                    .axis_motion()
+                    .map(|m| m.to_vector())
+                    .unwrap_or_else(Vector6::zeros);
                 a_in + s * qdd
             }
         };

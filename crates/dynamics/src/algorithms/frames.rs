@@ -33,7 +33,11 @@ fn check_frame<T: Scalar>(model: &Model<T>, frame: usize) -> Result<()> {
 
 /// A frame's world placement from the joint placements in `data` (after
 /// any of the kinematics or dynamics algorithms).
-pub fn frame_placement<T: Scalar>(model: &Model<T>, data: &Data<T>, frame: usize) -> Result<Se3<T>> {
+pub fn frame_placement<T: Scalar>(
+    model: &Model<T>,
+    data: &Data<T>,
+    frame: usize,
+) -> Result<Se3<T>> {
     check_frame(model, frame)?;
     let f = &model.frames[frame];
     Ok(match f.joint {

@@ -9,6 +9,7 @@ mod energy;
 mod frames;
 mod kinematics;
 mod rnea;
+mod rnea_derivatives;
 
 pub use aba::{aba, aba_with_forces};
 pub use center_of_mass::{center_of_mass, jacobian_center_of_mass};
@@ -19,3 +20,4 @@ pub use frames::{
 };
 pub use kinematics::{forward_kinematics, forward_kinematics_va};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_forces};
+pub use rnea_derivatives::rnea_derivatives;

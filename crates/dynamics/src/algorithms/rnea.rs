@@ -84,8 +84,10 @@ fn rnea_impl<'d, T: Scalar>(
     }
     for (i, j) in model.joints.iter().enumerate().rev() {
         let f = data.f[i];
-        j.kind
-            .project(&f, &mut data.tau.as_mut_slice()[j.idx_v..j.idx_v + j.kind.nv()]);
+        j.kind.project(
+            &f,
+            &mut data.tau.as_mut_slice()[j.idx_v..j.idx_v + j.kind.nv()],
+        );
         if let Some(p) = j.parent {
             let fp = data.li_m_i[i].act_force(&f);
             data.f[p] += fp;

@@ -66,7 +66,12 @@ pub fn build_model(urdf: &str, root: RootJoint, locks: &[(String, f64)]) -> Resu
     let base = b.add_root(root);
     b.add_link(topology.root, base, Se3::identity())?;
 
-    let Builder { joints, frames, limits, .. } = b;
+    let Builder {
+        joints,
+        frames,
+        limits,
+        ..
+    } = b;
     let mut names = HashMap::new();
     for f in &frames {
         if names.insert(f.name.clone(), ()).is_some() {
@@ -131,12 +136,13 @@ impl Topology {
                     link: j.parent.link.clone(),
                 }
             })?;
-            let c = *link_index.get(&j.child.link).ok_or_else(|| {
-                DynamicsError::MissingChildLink {
-                    joint: j.name.clone(),
-                    link: j.child.link.clone(),
-                }
-            })?;
+            let c =
+                *link_index
+                    .get(&j.child.link)
+                    .ok_or_else(|| DynamicsError::MissingChildLink {
+                        joint: j.name.clone(),
+                        link: j.child.link.clone(),
+                    })?;
             children[p].push(ji);
             parents_of[c].push(j.name.clone());
         }
@@ -238,11 +244,31 @@ impl Builder<'_> {
         let id = Se3::identity();
         match root {
             RootJoint::Fixed => None,
-            RootJoint::FreeFlyer => Some(self.push_joint("base", JointKind::FreeFlyer, None, id, free())),
+            RootJoint::FreeFlyer => {
+                Some(self.push_joint("base", JointKind::FreeFlyer, None, id, free()))
+            }
             RootJoint::Planar => {
-                let x = self.push_joint("base_x", JointKind::Prismatic { axis: Vector3::x() }, None, id, free());
-                let z = self.push_joint("base_z", JointKind::Prismatic { axis: Vector3::z() }, Some(x), id, free());
-                Some(self.push_joint("base_pitch", JointKind::Revolute { axis: Vector3::y() }, Some(z), id, free()))
+                let x = self.push_joint(
+                    "base_x",
+                    JointKind::Prismatic { axis: Vector3::x() },
+                    None,
+                    id,
+                    free(),
+                );
+                let z = self.push_joint(
+                    "base_z",
+                    JointKind::Prismatic { axis: Vector3::z() },
+                    Some(x),
+                    id,
+                    free(),
+                );
+                Some(self.push_joint(
+                    "base_pitch",
+                    JointKind::Revolute { axis: Vector3::y() },
+                    Some(z),
+                    id,
+                    free(),
+                ))
             }
         }
     }
@@ -260,7 +286,11 @@ impl Builder<'_> {
             name: link.name.clone(),
             joint,
             placement,
-            kind: if massless { FrameKind::Fixed } else { FrameKind::Body },
+            kind: if massless {
+                FrameKind::Fixed
+            } else {
+                FrameKind::Body
+            },
         });
         for &ji in &self.topology.children[l].clone() {
             let uj = &self.robot.joints[ji];
@@ -272,7 +302,9 @@ impl Builder<'_> {
                 T::Fixed => None,
                 T::Revolute | T::Continuous | T::Prismatic => {
                     if axis.norm() < 1e-12 {
-                        return Err(DynamicsError::ZeroAxis { joint: uj.name.clone() });
+                        return Err(DynamicsError::ZeroAxis {
+                            joint: uj.name.clone(),
+                        });
                     }
                     let axis = axis.normalize();
                     Some(if uj.joint_type == T::Prismatic {
@@ -317,12 +349,16 @@ impl Builder<'_> {
 fn is_massless(link: &urdf_rs::Link) -> bool {
     let i = &link.inertial.inertia;
     link.inertial.mass.value == 0.0
-        && [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz].iter().all(|x| *x == 0.0)
+        && [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz]
+            .iter()
+            .all(|x| *x == 0.0)
 }
 
 fn urdf_rotational(link: &urdf_rs::Link) -> Matrix3<f64> {
     let i = &link.inertial.inertia;
-    Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz)
+    Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    )
 }
 
 /// The link's inertia in the link's frame.

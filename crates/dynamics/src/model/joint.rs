@@ -88,5 +88,7 @@ impl<T: Scalar> JointKind<T> {
 /// The rotation matrix of a (unit) quaternion given as x, y, z, w.
 #[inline]
 pub fn quaternion_matrix<T: Scalar>(x: T, y: T, z: T, w: T) -> Matrix3<T> {
-    UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)).to_rotation_matrix().into_inner()
+    UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z))
+        .to_rotation_matrix()
+        .into_inner()
 }

@@ -47,7 +47,11 @@ impl MirrorMap {
                         _ => Vector3::new(axis.x, -axis.y, axis.z),
                     };
                     partner[j.idx_v] = other.idx_v;
-                    sign[j.idx_v] = if image.dot(&other_axis) >= 0.0 { 1.0 } else { -1.0 };
+                    sign[j.idx_v] = if image.dot(&other_axis) >= 0.0 {
+                        1.0
+                    } else {
+                        -1.0
+                    };
                 }
             }
         }
@@ -96,6 +100,7 @@ pub fn twin_name(name: &str) -> Option<String> {
     if let Some(rest) = name.strip_prefix("left_") {
         Some(format!("right_{rest}"))
     } else {
-        name.strip_prefix("right_").map(|rest| format!("left_{rest}"))
+        name.strip_prefix("right_")
+            .map(|rest| format!("left_{rest}"))
     }
 }

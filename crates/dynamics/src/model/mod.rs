@@ -206,10 +206,7 @@ impl Model<f64> {
                     kind: f.kind,
                 })
                 .collect(),
-            gravity: Motion::new(
-                self.gravity.linear.map(cst),
-                self.gravity.angular.map(cst),
-            ),
+            gravity: Motion::new(self.gravity.linear.map(cst), self.gravity.angular.map(cst)),
             lower_position_limit: self.lower_position_limit.clone(),
             upper_position_limit: self.upper_position_limit.clone(),
             velocity_limit: self.velocity_limit.clone(),

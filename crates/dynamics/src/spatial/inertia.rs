@@ -15,7 +15,11 @@ pub struct Inertia<T> {
 
 impl<T: Scalar> Inertia<T> {
     pub fn new(mass: T, com: Vector3<T>, rotational: Matrix3<T>) -> Self {
-        Self { mass, com, rotational }
+        Self {
+            mass,
+            com,
+            rotational,
+        }
     }
 
     pub fn zero() -> Self {
@@ -55,8 +59,7 @@ impl<T: Scalar> Add for Inertia<T> {
         let com = (self.com * self.mass + o.com * o.mass) / mass;
         let d1 = skew(&(self.com - com));
         let d2 = skew(&(o.com - com));
-        let rotational =
-            self.rotational + o.rotational - d1 * d1 * self.mass - d2 * d2 * o.mass;
+        let rotational = self.rotational + o.rotational - d1 * d1 * self.mass - d2 * d2 * o.mass;
         Self::new(mass, com, rotational)
     }
 }

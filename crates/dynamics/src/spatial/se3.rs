@@ -14,7 +14,10 @@ pub struct Se3<T> {
 
 impl<T: Scalar> Se3<T> {
     pub fn new(rotation: Matrix3<T>, translation: Vector3<T>) -> Self {
-        Self { rotation, translation }
+        Self {
+            rotation,
+            translation,
+        }
     }
 
     pub fn identity() -> Self {

@@ -10,10 +10,15 @@ pub const BIPED: &str = include_str!("../../../../models/biped.urdf");
 
 /// The hip roll and yaw joints locked at zero: the paper's planar model.
 pub fn planar_locks() -> Vec<(String, f64)> {
-    ["left_hip_roll", "left_hip_yaw", "right_hip_roll", "right_hip_yaw"]
-        .iter()
-        .map(|n| (n.to_string(), 0.0))
-        .collect()
+    [
+        "left_hip_roll",
+        "left_hip_yaw",
+        "right_hip_roll",
+        "right_hip_yaw",
+    ]
+    .iter()
+    .map(|n| (n.to_string(), 0.0))
+    .collect()
 }
 
 pub fn planar_biped() -> Model {
