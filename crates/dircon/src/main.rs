@@ -1,5 +1,21 @@
-//! The `dircon` command line.
-fn main() {
-    eprintln!("dircon: not yet implemented");
-    std::process::exit(1);
+//! The `dircon` command line: plan gaits, compare planners, simulate, and
+//! look at models. Exit codes follow ../CONVENTIONS.md (see README).
+
+mod cli;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    match cli::run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("dircon: error: {e:#}");
+            if let cli::Failure::Internal(_) = e {
+                eprintln!("This is a bug; please report it with the command line and input files.");
+            }
+            ExitCode::from(e.code())
+        }
+    }
 }
