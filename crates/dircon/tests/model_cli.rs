@@ -4,7 +4,10 @@ use serde_json::Value;
 use std::process::Command;
 
 fn dircon(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_dircon")).args(args).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_dircon"))
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 const LOCKS: &str = "left_hip_roll=0,left_hip_yaw=0,right_hip_roll=0,right_hip_yaw=0";
@@ -12,16 +15,39 @@ const LOCKS: &str = "left_hip_roll=0,left_hip_yaw=0,right_hip_roll=0,right_hip_y
 #[test]
 fn json_has_the_documented_keys_and_the_papers_numbers() {
     let out = dircon(&["model", "--root", "planar", "--lock", LOCKS, "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    for key in ["nq", "nv", "joint_names", "total_mass", "com", "mass_matrix", "nonlinear_effects", "inverse_dynamics", "aba", "frames"] {
+    for key in [
+        "nq",
+        "nv",
+        "joint_names",
+        "total_mass",
+        "com",
+        "mass_matrix",
+        "nonlinear_effects",
+        "inverse_dynamics",
+        "aba",
+        "frames",
+    ] {
         assert!(v.get(key).is_some(), "missing key {key}");
     }
     assert_eq!(v["nq"], 9);
     assert_eq!(v["nv"], 9);
     assert!((v["total_mass"].as_f64().unwrap() - 18.532).abs() < 1e-9);
-    let names: Vec<&str> = v["joint_names"].as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
-    assert_eq!(&names[..4], &["base_x", "base_z", "base_pitch", "left_hip_pitch"]);
+    let names: Vec<&str> = v["joint_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
+    assert_eq!(
+        &names[..4],
+        &["base_x", "base_z", "base_pitch", "left_hip_pitch"]
+    );
     let toe = &v["frames"]["left_toe"]["position"];
     assert!((toe[0].as_f64().unwrap() - 0.12).abs() < 1e-12);
     assert!((toe[2].as_f64().unwrap() + 0.92).abs() < 1e-12);
@@ -35,11 +61,22 @@ fn evaluates_a_given_state() {
     let q = "0,0.9,0.1,0.2,-0.3,0.1,-0.2,0.4,0";
     let v = "0.1,0,0.2,1,0,-1,0.5,0,0";
     let a = "0,0,0,1,2,3,4,5,6";
-    let out = dircon(&["model", "--root", "planar", "--lock", LOCKS, "--json", "--q", q, "--v", v, "--a", a]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = dircon(&[
+        "model", "--root", "planar", "--lock", LOCKS, "--json", "--q", q, "--v", v, "--a", a,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let r: Value = serde_json::from_slice(&out.stdout).unwrap();
     // ABA of the inverse dynamics gives the acceleration back.
-    let aba: Vec<f64> = r["aba"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let aba: Vec<f64> = r["aba"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     let want: Vec<f64> = a.split(',').map(|x| x.parse().unwrap()).collect();
     for (x, y) in aba.iter().zip(&want) {
         assert!((x - y).abs() < 1e-9, "{aba:?}");

@@ -3,7 +3,9 @@
 use super::Failure;
 use anyhow::{Context, anyhow};
 use clap::{Args, ValueEnum};
-use dynamics::{Data, Model, RootJoint, aba, build_model, crba, frame_placement, nonlinear_effects, rnea};
+use dynamics::{
+    Data, Model, RootJoint, aba, build_model, crba, frame_placement, nonlinear_effects, rnea,
+};
 use serde_json::{Value, json};
 use std::path::PathBuf;
 
@@ -73,12 +75,18 @@ pub fn run(args: ModelArgs) -> Result<(), Failure> {
     };
     let locks = parse_locks(&args.lock)?;
     let model = build_model(&text, root, &locks).map_err(|e| Failure::BadInput(e.into()))?;
-    let q = args.q.clone().unwrap_or_else(|| model.neutral().as_slice().to_vec());
+    let q = args
+        .q
+        .clone()
+        .unwrap_or_else(|| model.neutral().as_slice().to_vec());
     let v = args.v.clone().unwrap_or_else(|| vec![0.0; model.nv]);
     let a = args.a.clone().unwrap_or_else(|| vec![0.0; model.nv]);
     let report = evaluate(&model, &q, &v, &a).map_err(Failure::BadInput)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).map_err(|e| Failure::Internal(e.into()))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).map_err(|e| Failure::Internal(e.into()))?
+        );
     } else {
         print_tables(&model, &report);
     }
@@ -86,7 +94,11 @@ pub fn run(args: ModelArgs) -> Result<(), Failure> {
 }
 
 fn matrix(m: &nalgebra::DMatrix<f64>) -> Value {
-    json!((0..m.nrows()).map(|r| m.row(r).iter().copied().collect::<Vec<_>>()).collect::<Vec<_>>())
+    json!(
+        (0..m.nrows())
+            .map(|r| m.row(r).iter().copied().collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    )
 }
 
 /// Every number the command reports, as one JSON object.
@@ -155,9 +167,22 @@ fn finite(x: f64) -> Option<f64> {
 }
 
 fn print_tables(model: &Model, r: &Value) {
-    println!("model `{}`: root {}, nq = {}, nv = {}", model.name, r["root"].as_str().unwrap_or(""), model.nq, model.nv);
-    println!("total mass {:.4} kg, centre of mass {}", model.total_mass(), fmt_vec(&r["com"]));
-    println!("\n{:<18} {:<10} {:>9} {:>9} {:>8} {:>8} {:>8}", "joint", "kind", "lower", "upper", "vel", "effort", "mass");
+    println!(
+        "model `{}`: root {}, nq = {}, nv = {}",
+        model.name,
+        r["root"].as_str().unwrap_or(""),
+        model.nq,
+        model.nv
+    );
+    println!(
+        "total mass {:.4} kg, centre of mass {}",
+        model.total_mass(),
+        fmt_vec(&r["com"])
+    );
+    println!(
+        "\n{:<18} {:<10} {:>9} {:>9} {:>8} {:>8} {:>8}",
+        "joint", "kind", "lower", "upper", "vel", "effort", "mass"
+    );
     for j in r["joints"].as_array().into_iter().flatten() {
         let num = |k: &str| j[k].as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
         println!(
@@ -173,7 +198,12 @@ fn print_tables(model: &Model, r: &Value) {
     }
     println!("\n{:<24} {:<6} position (world, m)", "frame", "kind");
     for (name, f) in r["frames"].as_object().into_iter().flatten() {
-        println!("{:<24} {:<6} {}", name, f["kind"].as_str().unwrap_or(""), fmt_vec(&f["position"]));
+        println!(
+            "{:<24} {:<6} {}",
+            name,
+            f["kind"].as_str().unwrap_or(""),
+            fmt_vec(&f["position"])
+        );
     }
     println!("\nq                 {}", fmt_vec(&r["q"]));
     println!("v                 {}", fmt_vec(&r["v"]));
