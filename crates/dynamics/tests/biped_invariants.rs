@@ -322,3 +322,61 @@ fn frame_bias_acceleration_is_jdot_v() {
         }
     }
 }
+
+#[test]
+fn closed_form_point_derivatives_match_dual_numbers() {
+    use dynamics::{PointKinematics, forward_kinematics, point_kinematics};
+    let model = planar_biped();
+    let mut data = Data::new(&model);
+    let mut dd = DerivativeData::new(&model);
+    let mut r = rng(9);
+    for name in ["left_heel", "right_toe", "base_link"] {
+        let frame = model.frame_id(name).unwrap();
+        let mut pk = PointKinematics::new(&model, frame).unwrap();
+        for _ in 0..10 {
+            let q = random_q(&model, &mut r);
+            let v = random_vec(model.nv, 2.0, &mut r);
+            let a = random_vec(model.nv, 5.0, &mut r);
+            forward_kinematics(&model, &mut data, q.as_slice()).unwrap();
+            point_kinematics(&model, &data, &mut pk, v.as_slice(), a.as_slice()).unwrap();
+            frame_derivatives(
+                &model,
+                &mut dd,
+                q.as_slice(),
+                v.as_slice(),
+                a.as_slice(),
+                frame,
+            )
+            .unwrap();
+            forward_kinematics_va(&model, &mut data, q.as_slice(), v.as_slice(), a.as_slice())
+                .unwrap();
+            let fk = frame_kinematics(&model, &data, frame).unwrap();
+            assert!(
+                (pk.velocity - fk.velocity.linear).amax() < 1e-12,
+                "{name} velocity"
+            );
+            assert!(
+                (pk.acceleration - fk.acceleration.linear).amax() < 1e-12,
+                "{name} acceleration"
+            );
+            let lin = |m: &DMatrix<f64>| m.rows(0, 3).into_owned();
+            for (what, x, y) in [
+                ("J", &pk.jacobian, lin(&dd.dvel_dv)),
+                ("dvel/dq", &pk.dvel_dq, lin(&dd.dvel_dq)),
+                ("dacc/dq", &pk.dacc_dq, lin(&dd.dacc_dq)),
+                ("dacc/dv", &pk.dacc_dv, lin(&dd.dacc_dv)),
+            ] {
+                assert!((x - &y).amax() < 1e-10, "{name} {what}: {x} vs {y}");
+            }
+            // d(J^T f)/dq against central differences.
+            let f = nalgebra::Vector3::new(3.0, -1.0, 40.0);
+            let mut dj = DMatrix::zeros(model.nv, model.nv);
+            pk.add_jt_force_derivative(&f, 1.0, &mut dj);
+            let fd = fd_q(&model, &q, |q| {
+                let jac = frame_jacobian(&model, &mut data, q.as_slice(), frame).unwrap();
+                jac.rows(0, 3).transpose() * f
+            });
+            assert_close(&format!("{name} d(J^T f)/dq"), &dj, &fd);
+        }
+    }
+}

@@ -8,6 +8,7 @@ mod crba;
 mod energy;
 mod frames;
 mod kinematics;
+mod point_kinematics;
 mod rnea;
 mod rnea_derivatives;
 
@@ -19,5 +20,6 @@ pub use frames::{
     FrameKinematics, frame_jacobian, frame_kinematics, frame_placement, update_frame_placements,
 };
 pub use kinematics::{forward_kinematics, forward_kinematics_va};
+pub use point_kinematics::{PointKinematics, point_kinematics};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_forces};
 pub use rnea_derivatives::rnea_derivatives;

@@ -63,14 +63,14 @@ pub fn rnea_derivatives<T: Scalar>(
     model.check_q(q)?;
     model.check_len("v", v, model.nv)?;
     model.check_len("a", a, model.nv)?;
-    if let Some(fe) = fext {
-        if fe.len() != model.njoints() {
-            return Err(DynamicsError::WrongSize {
-                what: "fext",
-                expected: model.njoints(),
-                got: fe.len(),
-            });
-        }
+    if let Some(fe) = fext
+        && fe.len() != model.njoints()
+    {
+        return Err(DynamicsError::WrongSize {
+            what: "fext",
+            expected: model.njoints(),
+            got: fe.len(),
+        });
     }
     placements(model, data, q);
     propagate_motion(model, data, Some(v), Some(a), -model.gravity);

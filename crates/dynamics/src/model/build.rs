@@ -31,14 +31,14 @@ pub fn build_model(urdf: &str, root: RootJoint, locks: &[(String, f64)]) -> Resu
         check_inertial(link)?;
     }
     for j in &robot.joints {
-        if let urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic = j.joint_type {
-            if j.limit.lower > j.limit.upper {
-                return Err(DynamicsError::InvalidLimits {
-                    joint: j.name.clone(),
-                    lower: j.limit.lower,
-                    upper: j.limit.upper,
-                });
-            }
+        if let urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic = j.joint_type
+            && j.limit.lower > j.limit.upper
+        {
+            return Err(DynamicsError::InvalidLimits {
+                joint: j.name.clone(),
+                lower: j.limit.lower,
+                upper: j.limit.upper,
+            });
         }
     }
     let mut lock_map = HashMap::new();

@@ -1,0 +1,192 @@
+//! Kinematics of a point fixed on a body (a contact frame's origin) and
+//! their exact first derivatives, in closed form.
+//!
+//! With `S_j` a joint's world-frame twist, `w_j` its angular part and
+//! `J_j = v_j + w_j x p` the point Jacobian's column, the derivative of a
+//! column with respect to another coordinate is
+//! `T[j][k] = dJ_j/dq_k = w_a x J_b` with `a` the ancestor and `b` the
+//! descendant of the two (the support of a body is a chain, so any two of
+//! its joints are ordered). Velocity, acceleration and all their
+//! derivatives are sums over `T`:
+//!
+//! * `pdot = J v`, `d pdot/dq_m = sum_j T[j][m] v_j`;
+//! * `pddot = J a + sum_jk T[j][k] v_j v_k`, `d pddot/dv_m = 2 sum_k T[m][k] v_k`,
+//!   `d pddot/dq_m = sum_j T[j][m] a_j + sum_jk dT[j][k]/dq_m v_j v_k`,
+//!   where `dT[j][k]/dq_m = [m <= a] (w_m x w_a) x J_b + w_a x T[b][m]`;
+//! * the generalised force of a world-fixed force `f` at the point is
+//!   `J^T f`, with `d(J^T f)_j/dq_m = T[j][m] . f`.
+//!
+//! Restricted to chains of one-degree-of-freedom joints (a fixed or planar
+//! root), where coordinates commute; that is what the planner uses. Being
+//! generic over the scalar, dual numbers differentiate it once more.
+
+use super::crba::unit_motion;
+use crate::data::Data;
+use crate::error::{DynamicsError, Result};
+use crate::model::{JointKind, Model};
+use crate::spatial::Scalar;
+use nalgebra::{DMatrix, Vector3};
+
+/// A point's kinematics and derivatives, plus the workspace that makes
+/// them; built once per (model, frame).
+#[derive(Clone, Debug)]
+pub struct PointKinematics<T> {
+    pub frame: usize,
+    pub position: Vector3<T>,
+    pub velocity: Vector3<T>,
+    pub acceleration: Vector3<T>,
+    /// 3 x nv: d position/dq = d velocity/dv = d acceleration/da.
+    pub jacobian: DMatrix<T>,
+    pub dvel_dq: DMatrix<T>,
+    pub dacc_dq: DMatrix<T>,
+    pub dacc_dv: DMatrix<T>,
+    /// Velocity indices of the support, root first.
+    chain: Vec<usize>,
+    chain_joint: Vec<usize>,
+    lin: Vec<Vector3<T>>,
+    ang: Vec<Vector3<T>>,
+    /// `T[j][k]`, row-major over chain positions.
+    t: Vec<Vector3<T>>,
+}
+
+impl<T: Scalar> PointKinematics<T> {
+    pub fn new(model: &Model<T>, frame: usize) -> Result<Self> {
+        let f = model
+            .frames
+            .get(frame)
+            .ok_or_else(|| DynamicsError::UnknownFrame(format!("#{frame}")))?;
+        let mut chain = Vec::new();
+        let mut chain_joint = Vec::new();
+        let mut joint = f.joint;
+        while let Some(j) = joint {
+            let jj = &model.joints[j];
+            if let JointKind::FreeFlyer = jj.kind {
+                return Err(DynamicsError::UnsupportedJoint {
+                    joint: jj.name.clone(),
+                    kind: "free_flyer (point derivatives need one-DoF joints)".into(),
+                });
+            }
+            chain.push(jj.idx_v);
+            chain_joint.push(j);
+            joint = jj.parent;
+        }
+        chain.reverse();
+        chain_joint.reverse();
+        let l = chain.len();
+        let m = || DMatrix::zeros(3, model.nv);
+        Ok(Self {
+            frame,
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+            jacobian: m(),
+            dvel_dq: m(),
+            dacc_dq: m(),
+            dacc_dv: m(),
+            chain,
+            chain_joint,
+            lin: vec![Vector3::zeros(); l],
+            ang: vec![Vector3::zeros(); l],
+            t: vec![Vector3::zeros(); l * l],
+        })
+    }
+
+    /// Velocity indices the point depends on, root first.
+    pub fn support(&self) -> &[usize] {
+        &self.chain
+    }
+
+    /// Adds `scale * d(J^T f)/dq` into the nv x nv matrix `out`, for a
+    /// force `f` fixed in the world and applied at the point.
+    pub fn add_jt_force_derivative(&self, f: &Vector3<T>, scale: T, out: &mut DMatrix<T>) {
+        let l = self.chain.len();
+        for j in 0..l {
+            for m in 0..l {
+                let d = self.t[j * l + m].dot(f) * scale;
+                out[(self.chain[j], self.chain[m])] += d;
+            }
+        }
+    }
+
+    /// `T[j][k]` for chain positions `j`, `k`.
+    #[inline]
+    fn tt(&self, j: usize, k: usize) -> Vector3<T> {
+        self.t[j * self.chain.len() + k]
+    }
+}
+
+/// Updates `pk` at velocity `v` and acceleration `a`; the joint placements
+/// in `data` must be those of the current `q` (after any kinematics or
+/// dynamics algorithm).
+pub fn point_kinematics<T: Scalar>(
+    model: &Model<T>,
+    data: &Data<T>,
+    pk: &mut PointKinematics<T>,
+    v: &[T],
+    a: &[T],
+) -> Result<()> {
+    model.check_len("v", v, model.nv)?;
+    model.check_len("a", a, model.nv)?;
+    let p = super::frame_placement(model, data, pk.frame)?.translation;
+    let l = pk.chain.len();
+    for c in 0..l {
+        let jj = &model.joints[pk.chain_joint[c]];
+        let s = jj.kind.axis_motion().unwrap_or_else(|| unit_motion(0));
+        let o_s = data.o_m_i[pk.chain_joint[c]].act_motion(&s);
+        pk.ang[c] = o_s.angular;
+        pk.lin[c] = o_s.linear + o_s.angular.cross(&p);
+    }
+    for j in 0..l {
+        for k in 0..l {
+            let (lo, hi) = if j <= k { (j, k) } else { (k, j) };
+            pk.t[j * l + k] = pk.ang[lo].cross(&pk.lin[hi]);
+        }
+    }
+    let vc = |c: usize| v[pk.chain[c]];
+    let ac = |c: usize| a[pk.chain[c]];
+    pk.position = p;
+    pk.velocity = Vector3::zeros();
+    pk.acceleration = Vector3::zeros();
+    for c in 0..l {
+        pk.velocity += pk.lin[c] * vc(c);
+        pk.acceleration += pk.lin[c] * ac(c);
+        for d in 0..l {
+            pk.acceleration += pk.tt(c, d) * (vc(c) * vc(d));
+        }
+    }
+    for m in [
+        &mut pk.jacobian,
+        &mut pk.dvel_dq,
+        &mut pk.dacc_dq,
+        &mut pk.dacc_dv,
+    ] {
+        m.fill(T::zero());
+    }
+    let two: T = crate::spatial::cst(2.0);
+    for m in 0..l {
+        let col = pk.chain[m];
+        let mut dv_q = Vector3::zeros();
+        let mut da_v = Vector3::zeros();
+        let mut da_q = Vector3::zeros();
+        for c in 0..l {
+            dv_q += pk.tt(c, m) * vc(c);
+            da_v += pk.tt(m, c) * (vc(c) * two);
+            da_q += pk.tt(c, m) * ac(c);
+            for d in 0..l {
+                let (lo, hi) = if c <= d { (c, d) } else { (d, c) };
+                let mut dt = pk.ang[lo].cross(&pk.tt(hi, m));
+                if m <= lo {
+                    dt += pk.ang[m].cross(&pk.ang[lo]).cross(&pk.lin[hi]);
+                }
+                da_q += dt * (vc(c) * vc(d));
+            }
+        }
+        for r in 0..3 {
+            pk.jacobian[(r, col)] = pk.lin[m][r];
+            pk.dvel_dq[(r, col)] = dv_q[r];
+            pk.dacc_dv[(r, col)] = da_v[r];
+            pk.dacc_dq[(r, col)] = da_q[r];
+        }
+    }
+    Ok(())
+}
