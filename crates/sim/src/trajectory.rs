@@ -1,0 +1,381 @@
+//! Reading `trajectory.csv` (CONVENTIONS.md): one complete periodic gait
+//! cycle sampled at 100 Hz; a header row, `t` first; the planar base
+//! (`base_x, base_z, base_pitch, base_vx, base_vz, base_pitch_rate`); per
+//! actuated joint `J_q, J_v, J_tau`; contact forces (`..._fx`, `_fy`,
+//! `_fz`) where known.
+//!
+//! Every check that can fail on a bad file happens while loading, with the
+//! line and column at fault, so that a simulation (or a robot) never starts
+//! on half a file.  The reader is independent of the physics and can be
+//! used by any crate that plays plans.
+
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// The conventions' sample period, s.
+pub const SAMPLE_PERIOD: f64 = 0.01;
+/// Times are printed with limited precision: a step within this of 10 ms
+/// is 10 ms.
+const TIME_TOLERANCE: f64 = 1e-6;
+/// The last row closes the cycle (repeats the first one period later) when
+/// every joint position is within this of the first row's, rad.
+const CLOSED_TOLERANCE: f64 = 1e-4;
+/// The conventions' names of the planar base columns, in order.
+pub const BASE_COLUMNS: [&str; 6] = [
+    "base_x",
+    "base_z",
+    "base_pitch",
+    "base_vx",
+    "base_vz",
+    "base_pitch_rate",
+];
+
+#[derive(Debug, Error)]
+pub enum TrajectoryError {
+    #[error("cannot read trajectory {}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{origin}: empty file, no header row")]
+    Empty { origin: String },
+    #[error("{origin}: the first column must be `t`, found {found:?}")]
+    FirstColumn { origin: String, found: String },
+    #[error("{origin}: column {name:?} appears twice")]
+    DuplicateColumn { origin: String, name: String },
+    #[error(
+        "{origin}: column {name:?} is not `t`, a base_ column, a contact force (_fx, _fy, _fz) \
+         or a joint's _q, _v or _tau"
+    )]
+    UnknownColumn { origin: String, name: String },
+    #[error("{origin}: joint {joint} has no {joint}_{missing} column")]
+    IncompleteJoint {
+        origin: String,
+        joint: String,
+        missing: &'static str,
+    },
+    #[error("{origin}: no joint columns (J_q, J_v, J_tau)")]
+    NoJoints { origin: String },
+    #[error("{origin}:{line}: {found} fields where the header has {expected}")]
+    FieldCount {
+        origin: String,
+        line: usize,
+        found: usize,
+        expected: usize,
+    },
+    #[error("{origin}:{line}: column {column}: {value:?} is not a number")]
+    NotANumber {
+        origin: String,
+        line: usize,
+        column: String,
+        value: String,
+    },
+    #[error("{origin}:{line}: column {column} is {value}, not a finite number")]
+    NotFinite {
+        origin: String,
+        line: usize,
+        column: String,
+        value: f64,
+    },
+    #[error("{origin}: {rows} samples; a gait cycle needs at least 2")]
+    TooShort { origin: String, rows: usize },
+    #[error("{origin}: t starts at {t0} s; it must start at 0")]
+    Start { origin: String, t0: f64 },
+    #[error(
+        "{origin}:{line}: time step {dt:.6} s from the previous row; trajectories are 100 Hz (0.01 s)"
+    )]
+    TimeStep {
+        origin: String,
+        line: usize,
+        dt: f64,
+    },
+    #[error(
+        "{origin}: not periodic: {joint} jumps by {jump:.4} rad from the last sample back to the \
+         first (its largest step within the cycle is {max_step:.4} rad)"
+    )]
+    NotPeriodic {
+        origin: String,
+        joint: String,
+        jump: f64,
+        max_step: f64,
+    },
+}
+
+/// One joint's columns, sample by sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointTrack {
+    pub name: String,
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub tau: Vec<f64>,
+}
+
+/// A validated gait cycle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Sample times, s (0, 0.01, ...).
+    pub t: Vec<f64>,
+    /// The `base_*` columns, in file order.
+    pub base: Vec<(String, Vec<f64>)>,
+    pub joints: Vec<JointTrack>,
+    /// The contact-force columns, in file order.
+    pub contacts: Vec<(String, Vec<f64>)>,
+    /// The last row repeats the first one period later, so it is not
+    /// played twice when the cycle repeats.
+    pub closed: bool,
+}
+
+impl Trajectory {
+    pub fn load(path: &Path) -> Result<Self, TrajectoryError> {
+        let text = std::fs::read_to_string(path).map_err(|source| TrajectoryError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// Parses and validates CSV text; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<Self, TrajectoryError> {
+        let o = || origin.to_string();
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
+            .filter(|(_, l)| !l.trim().is_empty());
+        let Some((_, header)) = lines.next() else {
+            return Err(TrajectoryError::Empty { origin: o() });
+        };
+        let columns: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
+        let layout = Layout::new(&columns, origin)?;
+        let mut data: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+        for (line, row) in lines {
+            let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+            if fields.len() != columns.len() {
+                return Err(TrajectoryError::FieldCount {
+                    origin: o(),
+                    line,
+                    found: fields.len(),
+                    expected: columns.len(),
+                });
+            }
+            for (c, f) in fields.iter().enumerate() {
+                let x: f64 = f.parse().map_err(|_| TrajectoryError::NotANumber {
+                    origin: o(),
+                    line,
+                    column: columns[c].clone(),
+                    value: f.to_string(),
+                })?;
+                if !x.is_finite() {
+                    return Err(TrajectoryError::NotFinite {
+                        origin: o(),
+                        line,
+                        column: columns[c].clone(),
+                        value: x,
+                    });
+                }
+                data[c].push(x);
+            }
+        }
+        let rows = data[0].len();
+        if rows < 2 {
+            return Err(TrajectoryError::TooShort { origin: o(), rows });
+        }
+        check_time(&data[0], origin)?;
+        let column = |c: usize| (columns[c].clone(), data[c].clone());
+        let joints: Vec<JointTrack> = layout
+            .joints
+            .iter()
+            .map(|(name, [q, v, tau])| JointTrack {
+                name: name.clone(),
+                q: data[*q].clone(),
+                v: data[*v].clone(),
+                tau: data[*tau].clone(),
+            })
+            .collect();
+        let closed = joints
+            .iter()
+            .all(|j| (j.q[rows - 1] - j.q[0]).abs() <= CLOSED_TOLERANCE);
+        if !closed {
+            check_periodic(&joints, origin)?;
+        }
+        Ok(Self {
+            t: data[0].clone(),
+            base: layout.base.iter().map(|&c| column(c)).collect(),
+            joints,
+            contacts: layout.contacts.iter().map(|&c| column(c)).collect(),
+            closed,
+        })
+    }
+
+    /// Rows in the file.
+    pub fn rows(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Samples played per cycle when the cycle repeats.
+    pub fn cycle_len(&self) -> usize {
+        self.rows().saturating_sub(usize::from(self.closed))
+    }
+
+    /// Duration of one cycle, s.
+    pub fn cycle_time(&self) -> f64 {
+        self.cycle_len() as f64 * SAMPLE_PERIOD
+    }
+
+    pub fn joint(&self, name: &str) -> Option<&JointTrack> {
+        self.joints.iter().find(|j| j.name == name)
+    }
+
+    pub fn base_column(&self, name: &str) -> Option<&[f64]> {
+        self.base
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// How far the base advances in one cycle, m (the next cycle starts
+    /// where this one ends).  An open cycle's last step back to the start
+    /// is extrapolated at the cycle's mean speed.
+    pub fn stride(&self) -> Option<f64> {
+        let x = self.base_column("base_x")?;
+        let n = x.len();
+        if n < 2 {
+            return None;
+        }
+        let span = x[n - 1] - x[0];
+        Some(if self.closed {
+            span
+        } else {
+            span * n as f64 / (n - 1) as f64
+        })
+    }
+
+    /// The row played at stream sample `k` (cycles repeat) and its cycle.
+    pub fn row_of(&self, k: usize) -> (usize, usize) {
+        let n = self.cycle_len().max(1);
+        (k % n, k / n)
+    }
+}
+
+/// Which column is what.
+struct Layout {
+    /// Joint name and its q, v, tau columns, in order of first mention.
+    joints: Vec<(String, [usize; 3])>,
+    base: Vec<usize>,
+    contacts: Vec<usize>,
+}
+
+impl Layout {
+    fn new(columns: &[String], origin: &str) -> Result<Self, TrajectoryError> {
+        let o = || origin.to_string();
+        if columns[0] != "t" {
+            return Err(TrajectoryError::FirstColumn {
+                origin: o(),
+                found: columns[0].clone(),
+            });
+        }
+        for (i, c) in columns.iter().enumerate() {
+            if columns[..i].contains(c) {
+                return Err(TrajectoryError::DuplicateColumn {
+                    origin: o(),
+                    name: c.clone(),
+                });
+            }
+        }
+        const PARTS: [&str; 3] = ["_q", "_v", "_tau"];
+        let mut joints: Vec<(String, [Option<usize>; 3])> = Vec::new();
+        let (mut base, mut contacts) = (Vec::new(), Vec::new());
+        for (i, c) in columns.iter().enumerate().skip(1) {
+            if c.starts_with("base_") {
+                base.push(i);
+                continue;
+            }
+            if ["_fx", "_fy", "_fz"].iter().any(|s| c.ends_with(s)) {
+                contacts.push(i);
+                continue;
+            }
+            let found = PARTS.iter().enumerate().find_map(|(k, s)| {
+                c.strip_suffix(s)
+                    .filter(|name| !name.is_empty())
+                    .map(|name| (k, name))
+            });
+            let Some((part, name)) = found else {
+                return Err(TrajectoryError::UnknownColumn {
+                    origin: o(),
+                    name: c.clone(),
+                });
+            };
+            match joints.iter_mut().find(|(n, _)| n == name) {
+                Some((_, cols)) => cols[part] = Some(i),
+                None => {
+                    let mut cols = [None; 3];
+                    cols[part] = Some(i);
+                    joints.push((name.to_string(), cols));
+                }
+            }
+        }
+        if joints.is_empty() {
+            return Err(TrajectoryError::NoJoints { origin: o() });
+        }
+        let joints = joints
+            .into_iter()
+            .map(|(name, cols)| match cols {
+                [Some(q), Some(v), Some(t)] => Ok((name, [q, v, t])),
+                _ => Err(TrajectoryError::IncompleteJoint {
+                    origin: o(),
+                    missing: ["q", "v", "tau"][cols.iter().position(Option::is_none).unwrap_or(0)],
+                    joint: name,
+                }),
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(Self {
+            joints,
+            base,
+            contacts,
+        })
+    }
+}
+
+fn check_time(t: &[f64], origin: &str) -> Result<(), TrajectoryError> {
+    if t[0].abs() > TIME_TOLERANCE {
+        return Err(TrajectoryError::Start {
+            origin: origin.to_string(),
+            t0: t[0],
+        });
+    }
+    for (i, w) in t.windows(2).enumerate() {
+        let dt = w[1] - w[0];
+        if (dt - SAMPLE_PERIOD).abs() > TIME_TOLERANCE {
+            return Err(TrajectoryError::TimeStep {
+                origin: origin.to_string(),
+                // The header is line 1 and sample 0 line 2: w[1] is line i + 3.
+                line: i + 3,
+                dt,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// An open cycle repeats from its last row straight to its first: that
+/// step must look like any other step of the cycle, or the robot would be
+/// commanded to jump.
+fn check_periodic(joints: &[JointTrack], origin: &str) -> Result<(), TrajectoryError> {
+    for j in joints {
+        let max_step =
+            j.q.windows(2)
+                .map(|w| (w[1] - w[0]).abs())
+                .fold(0.0, f64::max);
+        let jump = (j.q[0] - j.q[j.q.len() - 1]).abs();
+        if jump > 2.0 * max_step + 0.01 {
+            return Err(TrajectoryError::NotPeriodic {
+                origin: origin.to_string(),
+                joint: j.name.clone(),
+                jump,
+                max_step,
+            });
+        }
+    }
+    Ok(())
+}
