@@ -1,0 +1,316 @@
+//! The equality-QP shortcut.
+//!
+//! An interior-point QP solve costs 10-25 factorisations of the QP's KKT
+//! matrix, however close the previous QP's solution was: Clarabel cannot be
+//! warm-started.  Near an NLP solution the active set stops changing, and the
+//! QP solution is then the solution of one linear system, the KKT system of
+//! the equality QP on that active set.  This module solves that system with
+//! faer (fixed structure, see `kkt.rs`), then *verifies* it as a QP solution:
+//! every inactive row and bound satisfied by the linearisation, every active
+//! multiplier of the right sign.  A failed check corrects the guess the
+//! primal-dual active-set way (add the violated rows, drop the wrong-sign
+//! ones) and tries again, a few times at most; then the caller falls back to
+//! Clarabel.  A verified answer is an exact KKT point of the QP, so the
+//! shortcut changes the cost of a step, not the step.
+//!
+//! The Hessian is used unconvexified: the KKT matrix only needs the inertia
+//! `(n, m)`, i.e. positive curvature on the null space of the active
+//! constraints, which holds near a strict local solution.  Wrong inertia is
+//! corrected by `W = H + delta I` with IPOPT's rule.  This is what restores
+//! the fast local convergence that the full-space shift of `convexify.rs`
+//! costs the Clarabel steps.
+
+use super::kkt::{KktSolution, KktSystem};
+use super::pattern::{JacobianPattern, dot, sym_upper_times};
+use super::qp::{Active, ActiveSet};
+use super::settings::{EqpSettings, RegularizationSettings};
+use super::structure::ProblemStructure;
+
+/// Linearised feasibility tolerance of the check (scaled units).
+const FEAS_TOL: f64 = 1e-9;
+/// Multiplier sign tolerance of the check.
+const SIGN_TOL: f64 = 1e-9;
+
+/// A verified equality-QP step.
+pub(crate) struct EqpStep {
+    pub d: Vec<f64>,
+    pub lambda: Vec<f64>,
+    pub mu: Vec<f64>,
+    pub active: ActiveSet,
+    pub delta: f64,
+    pub corrections: usize,
+}
+
+/// Why the shortcut gave up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum EqpFailure {
+    /// No shift up to the limit gave the KKT matrix the inertia (n, m).
+    Inertia,
+    /// The solve produced non-finite values.
+    Solve,
+    /// The active rows could not be satisfied (dependent, inconsistent).
+    ActiveRows,
+    /// The guess needed more corrections than allowed.
+    Corrections { last_changes: usize },
+}
+
+/// The data of the QP at the iterate.
+pub(crate) struct EqpData<'a> {
+    pub z: &'a [f64],
+    pub grad: &'a [f64],
+    pub c: &'a [f64],
+    pub jac: &'a [f64],
+    /// Unshifted Hessian on the Hessian pattern.
+    pub hess: &'a [f64],
+    pub hess_diag: &'a [usize],
+    pub con_lower: &'a [f64],
+    pub con_upper: &'a [f64],
+}
+
+/// Right-hand sides of the equality QP for an active set: row targets
+/// `J_i d = r_i` and pinned steps `d_j = t_j`.
+pub(crate) fn targets(
+    s: &ProblemStructure,
+    active: &ActiveSet,
+    z: &[f64],
+    c: &[f64],
+    con_lower: &[f64],
+    con_upper: &[f64],
+) -> (Vec<f64>, Vec<f64>) {
+    let r = (0..s.m)
+        .map(|i| match active.rows[i] {
+            Active::Upper => con_upper[i] - c[i],
+            Active::Lower | Active::Equal => con_lower[i] - c[i],
+            Active::No => 0.0,
+        })
+        .collect();
+    let t = (0..s.n)
+        .map(|j| match active.vars[j] {
+            Active::Upper => s.var_upper[j] - z[j],
+            Active::Lower => s.var_lower[j] - z[j],
+            Active::Equal | Active::No => 0.0,
+        })
+        .collect();
+    (r, t)
+}
+
+/// Tries to solve the QP from an active-set guess.  On success the KKT
+/// system stays factored with the final active set and `W` (the second-
+/// order correction reuses it).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve_eqp(
+    kkt: &mut KktSystem,
+    s: &ProblemStructure,
+    data: &EqpData<'_>,
+    guess: &ActiveSet,
+    settings: &EqpSettings,
+    reg: &RegularizationSettings,
+    w: &mut [f64],
+    delta_start: f64,
+) -> Result<EqpStep, EqpFailure> {
+    let mut active = guess.clone();
+    let mut lin = vec![0.0; s.m];
+    let mut changes = 0;
+    let mut delta = delta_start;
+    for round in 0..=settings.max_active_set_changes {
+        delta =
+            factor_with_inertia(kkt, s, data, &active, reg, w, delta).ok_or(EqpFailure::Inertia)?;
+        let (r, t) = targets(s, &active, data.z, data.c, data.con_lower, data.con_upper);
+        let sol = kkt
+            .solve(data.grad, &r, &t, &s.jac)
+            .ok_or(EqpFailure::Solve)?;
+        s.jac.times(data.jac, &sol.d, &mut lin);
+        if !active_rows_satisfied(s, data, &active, &lin) {
+            return Err(EqpFailure::ActiveRows);
+        }
+        changes = correct_active_set(s, data, &sol, &lin, &mut active);
+        if changes == 0 {
+            let KktSolution { d, y, mu } = sol;
+            let mut lambda = y;
+            let mut mu = mu;
+            clip_signs(&active, &mut lambda, &mut mu);
+            return Ok(EqpStep {
+                d,
+                lambda,
+                mu,
+                active,
+                delta,
+                corrections: round,
+            });
+        }
+        if changes > settings.max_changes_per_correction {
+            break;
+        }
+    }
+    Err(EqpFailure::Corrections {
+        last_changes: changes,
+    })
+}
+
+/// Factors `W = H + delta I` with the smallest `delta >= start` on IPOPT's
+/// sequence that gives the inertia `(n, m)`; writes `W` into `w`.  Starting
+/// from the last shift (rather than from zero every time) saves one
+/// factorisation per iteration on problems whose reduced Hessian stays
+/// singular (collocation problems with unpenalised states).
+fn factor_with_inertia(
+    kkt: &mut KktSystem,
+    s: &ProblemStructure,
+    data: &EqpData<'_>,
+    active: &ActiveSet,
+    reg: &RegularizationSettings,
+    w: &mut [f64],
+    start: f64,
+) -> Option<f64> {
+    let expected = kkt.expected_inertia();
+    let mut delta = start;
+    for attempt in 0..8 {
+        w.copy_from_slice(data.hess);
+        for &slot in data.hess_diag {
+            w[slot] += delta;
+        }
+        if let Some(inertia) = kkt.factor(w, data.jac, &s.jac, active)
+            && (inertia.positive, inertia.negative) == expected
+        {
+            return Some(delta);
+        }
+        delta = if delta == 0.0 {
+            reg.first
+        } else if attempt == 0 && start > 0.0 {
+            delta * reg.increase
+        } else {
+            delta * reg.increase_first
+        };
+    }
+    None
+}
+
+/// Whether the active rows hold with equality (they may not when the
+/// active Jacobian is rank-deficient and the targets inconsistent).
+fn active_rows_satisfied(
+    s: &ProblemStructure,
+    data: &EqpData<'_>,
+    active: &ActiveSet,
+    lin: &[f64],
+) -> bool {
+    (0..s.m).all(|i| {
+        let value = data.c[i] + lin[i];
+        let target = match active.rows[i] {
+            Active::No => return true,
+            Active::Upper => data.con_upper[i],
+            Active::Lower | Active::Equal => data.con_lower[i],
+        };
+        (value - target).abs() <= 1e3 * FEAS_TOL * (1.0 + target.abs())
+    })
+}
+
+/// Checks the solution as a QP solution and corrects `active`; returns the
+/// number of changes (0: verified).
+fn correct_active_set(
+    s: &ProblemStructure,
+    data: &EqpData<'_>,
+    sol: &KktSolution,
+    lin: &[f64],
+    active: &mut ActiveSet,
+) -> usize {
+    let mut changes = 0;
+    for i in 0..s.m {
+        let value = data.c[i] + lin[i];
+        let (lo, up) = (data.con_lower[i], data.con_upper[i]);
+        let tol = FEAS_TOL * (1.0 + value.abs());
+        match active.rows[i] {
+            Active::Equal => {}
+            Active::Upper if sol.y[i] < -SIGN_TOL => {
+                active.rows[i] = Active::No;
+                changes += 1;
+            }
+            Active::Lower if sol.y[i] > SIGN_TOL => {
+                active.rows[i] = Active::No;
+                changes += 1;
+            }
+            Active::No if value > up + tol => {
+                active.rows[i] = Active::Upper;
+                changes += 1;
+            }
+            Active::No if value < lo - tol => {
+                active.rows[i] = Active::Lower;
+                changes += 1;
+            }
+            _ => {}
+        }
+    }
+    for j in 0..s.n {
+        let value = data.z[j] + sol.d[j];
+        let (lo, up) = (s.var_lower[j], s.var_upper[j]);
+        let tol = FEAS_TOL * (1.0 + value.abs());
+        match active.vars[j] {
+            Active::Equal => {}
+            Active::Upper if sol.mu[j] < -SIGN_TOL => {
+                active.vars[j] = Active::No;
+                changes += 1;
+            }
+            Active::Lower if sol.mu[j] > SIGN_TOL => {
+                active.vars[j] = Active::No;
+                changes += 1;
+            }
+            Active::No if value > up + tol => {
+                active.vars[j] = Active::Upper;
+                changes += 1;
+            }
+            Active::No if value < lo - tol => {
+                active.vars[j] = Active::Lower;
+                changes += 1;
+            }
+            _ => {}
+        }
+    }
+    changes
+}
+
+/// Zeroes multipliers within the sign tolerance on the wrong side.
+fn clip_signs(active: &ActiveSet, lambda: &mut [f64], mu: &mut [f64]) {
+    for (a, l) in active.rows.iter().zip(lambda.iter_mut()) {
+        match a {
+            Active::Upper => *l = l.max(0.0),
+            Active::Lower => *l = l.min(0.0),
+            _ => {}
+        }
+    }
+    for (a, m) in active.vars.iter().zip(mu.iter_mut()) {
+        match a {
+            Active::Upper => *m = m.max(0.0),
+            Active::Lower => *m = m.min(0.0),
+            _ => {}
+        }
+    }
+}
+
+/// `g'd + 1/2 d'Wd` for `W` on the Hessian pattern.
+pub(crate) fn model_value(
+    hess_csc: &super::pattern::CscPattern,
+    w: &[f64],
+    grad: &[f64],
+    d: &[f64],
+    scratch: &mut [f64],
+) -> f64 {
+    sym_upper_times(hess_csc, w, d, scratch);
+    dot(grad, d) + 0.5 * dot(d, scratch)
+}
+
+/// Linearised l1 violation `V_lin(d) = sum_i dist(c_i + J_i d, [l_i, u_i])`.
+pub(crate) fn linearized_violation(
+    jac: &JacobianPattern,
+    jac_values: &[f64],
+    c: &[f64],
+    d: &[f64],
+    con_lower: &[f64],
+    con_upper: &[f64],
+    scratch: &mut [f64],
+) -> f64 {
+    jac.times(jac_values, d, scratch);
+    let mut sum = 0.0;
+    for i in 0..c.len() {
+        let v = c[i] + scratch[i];
+        sum += (con_lower[i] - v).max(v - con_upper[i]).max(0.0);
+    }
+    sum
+}

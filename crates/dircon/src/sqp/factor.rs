@@ -1,0 +1,231 @@
+//! faer's sparse Cholesky / LDL^T, wrapped for the solver's symmetric
+//! matrices: the symbolic analysis (AMD ordering, elimination tree,
+//! supernodes) is done once per pattern in `new`; every later factorisation
+//! is numeric only.
+//!
+//! Two uses: `llt` as a positive-definiteness test (it fails on the first
+//! non-positive pivot), and `ldlt` with its inertia (the signs of `D`), which
+//! by Sylvester's law of inertia tell whether a KKT matrix has the inertia
+//! of a well-posed equality QP.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
+use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+    SymmetricOrdering, factorize_symbolic_cholesky, supernodal::SupernodalLdltRef,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side, Spec};
+
+use super::pattern::CscPattern;
+
+/// Numbers of positive, negative and zero pivots of an LDL^T factorisation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub(crate) struct Inertia {
+    pub positive: usize,
+    pub negative: usize,
+    pub zero: usize,
+}
+
+/// The last factorisation kept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    None,
+    Llt,
+    Ldlt,
+}
+
+/// A symmetric sparse matrix pattern (upper triangle) with its symbolic
+/// factorisation and the buffers for numeric ones.
+pub(crate) struct SymmetricFactor {
+    n: usize,
+    colptr: Vec<usize>,
+    rowval: Vec<usize>,
+    symbolic: SymbolicCholesky<usize>,
+    l_values: Vec<f64>,
+    work: MemBuffer,
+    kind: Kind,
+}
+
+impl SymmetricFactor {
+    /// Symbolic analysis of `pattern` (upper triangle, rows sorted).
+    pub fn new(pattern: &CscPattern) -> Result<Self, String> {
+        let n = pattern.ncols;
+        let colptr = pattern.colptr.clone();
+        let rowval = pattern.rowval.clone();
+        let symbolic = {
+            let sym = SymbolicSparseColMatRef::new_checked(n, n, &colptr, None, &rowval);
+            factorize_symbolic_cholesky(
+                sym,
+                Side::Upper,
+                SymmetricOrdering::Amd,
+                CholeskySymbolicParams::default(),
+            )
+            .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?
+        };
+        let par = Par::Seq;
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Spec::<LltParams, f64>::default()),
+            symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Spec::<LdltParams, f64>::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, par),
+        ]);
+        let work = MemBuffer::try_new(req).map_err(|_| "out of memory".to_string())?;
+        let l_values = vec![0.0; symbolic.len_val()];
+        Ok(Self {
+            n,
+            colptr,
+            rowval,
+            symbolic,
+            l_values,
+            work,
+            kind: Kind::None,
+        })
+    }
+
+    /// Stored entries of the factor.
+    pub fn factor_nnz(&self) -> usize {
+        self.l_values.len()
+    }
+
+    /// Cholesky factorisation; `false` if the matrix is not (numerically)
+    /// positive definite.
+    pub fn llt(&mut self, values: &[f64]) -> bool {
+        let sym =
+            SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.colptr, None, &self.rowval);
+        let a = SparseColMatRef::new(sym, values);
+        let ok = self
+            .symbolic
+            .factorize_numeric_llt(
+                &mut self.l_values,
+                a,
+                Side::Upper,
+                LltRegularization {
+                    dynamic_regularization_delta: 0.0,
+                    dynamic_regularization_epsilon: 0.0,
+                },
+                Par::Seq,
+                MemStack::new(&mut self.work),
+                Spec::<LltParams, f64>::default(),
+            )
+            .is_ok();
+        self.kind = if ok { Kind::Llt } else { Kind::None };
+        ok
+    }
+
+    /// LDL^T factorisation without pivoting (AMD order); pivots smaller than
+    /// `tiny` in magnitude keep their sign and are set to `tiny`.  Returns the
+    /// inertia, or `None` on an exactly zero pivot.
+    pub fn ldlt(&mut self, values: &[f64], tiny: f64) -> Option<Inertia> {
+        let sym =
+            SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.colptr, None, &self.rowval);
+        let a = SparseColMatRef::new(sym, values);
+        let ok = self
+            .symbolic
+            .factorize_numeric_ldlt(
+                &mut self.l_values,
+                a,
+                Side::Upper,
+                LdltRegularization {
+                    dynamic_regularization_signs: None,
+                    dynamic_regularization_delta: tiny,
+                    dynamic_regularization_epsilon: tiny,
+                },
+                Par::Seq,
+                MemStack::new(&mut self.work),
+                Spec::<LdltParams, f64>::default(),
+            )
+            .is_ok();
+        if !ok {
+            self.kind = Kind::None;
+            return None;
+        }
+        self.kind = Kind::Ldlt;
+        Some(self.inertia())
+    }
+
+    fn inertia(&self) -> Inertia {
+        let mut inertia = Inertia::default();
+        let mut count = |d: f64| {
+            if d > 0.0 {
+                inertia.positive += 1;
+            } else if d < 0.0 {
+                inertia.negative += 1;
+            } else {
+                inertia.zero += 1;
+            }
+        };
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => {
+                for j in 0..self.n {
+                    count(self.l_values[s.col_ptr()[j]]);
+                }
+            }
+            SymbolicCholeskyRaw::Supernodal(s) => {
+                let factor = SupernodalLdltRef::new(s, &self.l_values);
+                for k in 0..s.n_supernodes() {
+                    let block = factor.supernode(k).val();
+                    for j in 0..block.ncols() {
+                        count(block[(j, j)]);
+                    }
+                }
+            }
+        }
+        inertia
+    }
+
+    /// Solves with the last successful factorisation; `false` if there is none.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> bool {
+        let n = self.n;
+        let mat = MatMut::from_column_major_slice_mut(rhs, n, 1);
+        let stack = MemStack::new(&mut self.work);
+        match self.kind {
+            Kind::None => return false,
+            Kind::Llt => LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                mat,
+                Par::Seq,
+                stack,
+            ),
+            Kind::Ldlt => LdltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                mat,
+                Par::Seq,
+                stack,
+            ),
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sqp::pattern::CscBuilder;
+
+    fn pattern(entries: &[(usize, usize)], n: usize) -> CscPattern {
+        let mut b = CscBuilder::default();
+        for &(r, c) in entries {
+            b.push(r, c);
+        }
+        b.build(n, n).0
+    }
+
+    #[test]
+    fn llt_detects_indefiniteness_and_ldlt_counts_inertia() {
+        // [[2, 1, 0], [1, -3, 1], [0, 1, 4]]: one negative eigenvalue.
+        let p = pattern(&[(0, 0), (0, 1), (1, 1), (1, 2), (2, 2)], 3);
+        let mut f = SymmetricFactor::new(&p).unwrap();
+        let values = [2.0, 1.0, -3.0, 1.0, 4.0];
+        assert!(!f.llt(&values));
+        let inertia = f.ldlt(&values, 1e-14).unwrap();
+        assert_eq!((inertia.positive, inertia.negative), (2, 1));
+        let mut rhs = vec![3.0, -1.0, 5.0]; // A * [1, 1, 1]
+        assert!(f.solve_in_place(&mut rhs));
+        for x in rhs {
+            assert!((x - 1.0).abs() < 1e-12);
+        }
+        let pd = [2.0, 1.0, 3.0, 1.0, 4.0];
+        assert!(f.llt(&pd));
+    }
+}

@@ -1,0 +1,244 @@
+//! The equality-constrained KKT system on a guessed active set, factored by
+//! faer with **one fixed structure** for every active set:
+//!
+//! ```text
+//!     [ W    J' ] [d]   [ -g ]        W: Hessian (or I), n x n
+//!     [ J   -D  ] [y] = [  r ]        J: all m constraint rows
+//! ```
+//!
+//! An inactive row keeps its structural entries with value zero and `D = 1`,
+//! which forces `y_i = 0`; an active row has its Jacobian row and a tiny
+//! `D = delta_c` (regularisation for a rank-deficient active Jacobian).  A
+//! variable held at a bound has its row and column of `W` and `J` zeroed and
+//! `W_jj = 1`, which pins `d_j`.  So the sparsity never changes and the
+//! symbolic factorisation is done once for the whole solve; an active-set
+//! guess costs one numeric LDL^T.  Iterative refinement against the
+//! unregularised matrix (`D = 0` on active rows) removes the effect of
+//! `delta_c` from the solution.
+//!
+//! Uses: the equality-QP shortcut (`eqp.rs`), the second-order correction
+//! and the least-squares multiplier estimate.
+
+use super::factor::{Inertia, SymmetricFactor};
+use super::pattern::{CscBuilder, CscPattern, HessianPattern, JacobianPattern, sym_upper_times};
+use super::qp::{Active, ActiveSet};
+
+/// Regularisation of active rows.
+const DELTA_C: f64 = 1e-9;
+
+/// The fixed-structure KKT matrix and its factorisation.
+pub(crate) struct KktSystem {
+    n: usize,
+    m: usize,
+    pattern: CscPattern,
+    hess_csc: CscPattern,
+    /// Row and column of each slot.
+    slot_rc: Vec<(usize, usize)>,
+    nnz_h: usize,
+    var_diag: Vec<usize>,
+    con_diag: Vec<usize>,
+    jac_slot: Vec<usize>,
+    values: Vec<f64>,
+    /// `values` with `D = 0` on active rows, for refinement.
+    exact: Vec<f64>,
+    factor: SymmetricFactor,
+    /// The unmasked `W` and `J` of the last assembly.
+    w_full: Vec<f64>,
+    jac_full: Vec<f64>,
+    fixed: Vec<bool>,
+    active_row: Vec<bool>,
+    scratch: Vec<f64>,
+    resid: Vec<f64>,
+}
+
+/// Solution of one KKT solve.
+pub(crate) struct KktSolution {
+    pub d: Vec<f64>,
+    /// Multipliers of the rows (zero for inactive rows).
+    pub y: Vec<f64>,
+    /// Multipliers of the pinned variables (zero for the others).
+    pub mu: Vec<f64>,
+}
+
+impl KktSystem {
+    pub fn new(hess: &HessianPattern, jac: &JacobianPattern) -> Result<Self, String> {
+        let (n, m) = (jac.n, jac.m);
+        let mut b = CscBuilder::default();
+        // The Hessian block first, in its own CSC order, so that its slots
+        // keep their numbers.
+        for j in 0..n {
+            for p in hess.csc.colptr[j]..hess.csc.colptr[j + 1] {
+                b.push(hess.csc.rowval[p], j);
+            }
+        }
+        let jac_handles: Vec<usize> = (0..jac.nnz())
+            .map(|k| b.push(jac.cols[k], n + jac.rows[k]))
+            .collect();
+        let con_handles: Vec<usize> = (0..m).map(|i| b.push(n + i, n + i)).collect();
+        let (pattern, slots) = b.build(n + m, n + m);
+        let nnz_h = hess.csc.nnz();
+        let mut slot_rc = vec![(0, 0); pattern.nnz()];
+        for c in 0..pattern.ncols {
+            for p in pattern.colptr[c]..pattern.colptr[c + 1] {
+                slot_rc[p] = (pattern.rowval[p], c);
+            }
+        }
+        let factor = SymmetricFactor::new(&pattern)?;
+        Ok(Self {
+            n,
+            m,
+            slot_rc,
+            nnz_h,
+            var_diag: hess.diag_slot.clone(),
+            con_diag: con_handles.iter().map(|&h| slots[h]).collect(),
+            jac_slot: jac_handles.iter().map(|&h| slots[h]).collect(),
+            values: vec![0.0; pattern.nnz()],
+            exact: vec![0.0; pattern.nnz()],
+            factor,
+            w_full: vec![0.0; nnz_h],
+            jac_full: vec![0.0; jac.nnz()],
+            fixed: vec![false; n],
+            active_row: vec![false; m],
+            scratch: vec![0.0; n + m],
+            resid: vec![0.0; n + m],
+            hess_csc: hess.csc.clone(),
+            pattern,
+        })
+    }
+
+    /// Non-zeros of the KKT matrix (upper triangle) and of its factor.
+    pub fn nnz(&self) -> (usize, usize) {
+        (self.pattern.nnz(), self.factor.factor_nnz())
+    }
+
+    /// Fills the matrix for Hessian values `w` (on the Hessian pattern, any
+    /// shift included), Jacobian values `jac` and the active set, then
+    /// factors it.  Returns the inertia (`None`: singular).  The expected
+    /// inertia of a well-posed equality QP is `n` positive, `m` negative.
+    pub fn factor(
+        &mut self,
+        w: &[f64],
+        jac: &[f64],
+        pattern: &JacobianPattern,
+        active: &ActiveSet,
+    ) -> Option<Inertia> {
+        let (n, m) = (self.n, self.m);
+        self.w_full.copy_from_slice(w);
+        self.jac_full.copy_from_slice(jac);
+        for j in 0..n {
+            self.fixed[j] = active.vars[j] != Active::No;
+        }
+        for i in 0..m {
+            self.active_row[i] = active.rows[i] != Active::No;
+        }
+        self.values.fill(0.0);
+        for p in 0..self.nnz_h {
+            let (r, c) = self.slot_rc[p];
+            if !self.fixed[r] && !self.fixed[c] {
+                self.values[p] = w[p];
+            }
+        }
+        for j in 0..n {
+            if self.fixed[j] {
+                self.values[self.var_diag[j]] = 1.0;
+            }
+        }
+        for (k, &slot) in self.jac_slot.iter().enumerate() {
+            if self.active_row[pattern.rows[k]] && !self.fixed[pattern.cols[k]] {
+                self.values[slot] += jac[k];
+            }
+        }
+        self.exact.copy_from_slice(&self.values);
+        for i in 0..m {
+            let slot = self.con_diag[i];
+            if self.active_row[i] {
+                self.values[slot] = -DELTA_C;
+                self.exact[slot] = 0.0;
+            } else {
+                self.values[slot] = -1.0;
+                self.exact[slot] = -1.0;
+            }
+        }
+        self.factor.ldlt(&self.values, 1e-14)
+    }
+
+    /// Expected inertia for a well-posed system.
+    pub fn expected_inertia(&self) -> (usize, usize) {
+        (self.n, self.m)
+    }
+
+    /// Solves for gradient `g`, row targets `r` (used on active rows: the
+    /// system imposes `J_i d = r_i`) and pinned steps `t` (used on pinned
+    /// variables), with two steps of iterative refinement.
+    pub fn solve(
+        &mut self,
+        g: &[f64],
+        r: &[f64],
+        t: &[f64],
+        pattern: &JacobianPattern,
+    ) -> Option<KktSolution> {
+        let (n, m) = (self.n, self.m);
+        // Right-hand side with the pinned variables' contributions moved over.
+        let mut tv = vec![0.0; n];
+        for j in 0..n {
+            if self.fixed[j] {
+                tv[j] = t[j];
+            }
+        }
+        let mut wt = vec![0.0; n];
+        sym_upper_times(&self.hess_csc, &self.w_full, &tv, &mut wt);
+        let mut jt = vec![0.0; m];
+        pattern.times(&self.jac_full, &tv, &mut jt);
+        let mut rhs = vec![0.0; n + m];
+        for j in 0..n {
+            rhs[j] = if self.fixed[j] { t[j] } else { -g[j] - wt[j] };
+        }
+        for i in 0..m {
+            rhs[n + i] = if self.active_row[i] {
+                r[i] - jt[i]
+            } else {
+                0.0
+            };
+        }
+        let mut x = rhs.clone();
+        if !self.factor.solve_in_place(&mut x) {
+            return None;
+        }
+        for _ in 0..2 {
+            self.residual(&rhs, &x);
+            let mut corr = self.resid.clone();
+            if !self.factor.solve_in_place(&mut corr) {
+                return None;
+            }
+            x.iter_mut().zip(&corr).for_each(|(xi, ci)| *xi += ci);
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let d = x[..n].to_vec();
+        let y = x[n..].to_vec();
+        // Multipliers of pinned variables from stationarity with the full W, J.
+        let mut grad_l = vec![0.0; n];
+        sym_upper_times(&self.hess_csc, &self.w_full, &d, &mut grad_l);
+        pattern.add_transpose_times(&self.jac_full, &y, &mut grad_l);
+        let mu = (0..n)
+            .map(|j| {
+                if self.fixed[j] {
+                    -(g[j] + grad_l[j])
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        Some(KktSolution { d, y, mu })
+    }
+
+    /// `resid = rhs - K_exact x`.
+    fn residual(&mut self, rhs: &[f64], x: &[f64]) {
+        self.scratch.fill(0.0);
+        sym_upper_times(&self.pattern, &self.exact, x, &mut self.scratch);
+        for (r, (b, kx)) in self.resid.iter_mut().zip(rhs.iter().zip(&self.scratch)) {
+            *r = b - kx;
+        }
+    }
+}

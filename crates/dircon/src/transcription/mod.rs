@@ -1,0 +1,27 @@
+//! DIRCON (Posa, Kuindersma and Tedrake, 2016): constrained direct
+//! collocation over a sequence of contact modes joined by impact
+//! ("virtual") knots, as a problem for the SQP solver. It knows robots
+//! through `dynamics` and nothing of gaits: a gait is a [`DirconSpec`].
+
+mod blocks;
+mod diagnostics;
+mod error;
+mod guess;
+mod layout;
+mod names;
+mod nlp;
+mod objective;
+mod point;
+mod problem;
+pub mod solution;
+mod solve;
+pub mod spec;
+
+pub use diagnostics::RankReport;
+pub use error::TranscriptionError;
+pub use layout::{ForceSlot, IntervalVars, KnotVars, Layout};
+pub use nlp::DirconNlp;
+pub use problem::{Dircon, LinearRow};
+pub use solution::{Knot, ModeTrajectory, Trajectory};
+pub use solve::{DirconSolve, solve};
+pub use spec::*;

@@ -1,0 +1,324 @@
+//! The transcribed problem as the SQP solver's [`Nlp`]: constraint values,
+//! their Jacobian and the Hessian of the Lagrangian, block by block.
+
+use super::blocks::Block;
+use super::problem::{Dircon, HESSIAN_CHUNK, HessianDual};
+use crate::sqp::Nlp;
+use nalgebra::{DMatrix, SVector};
+use num_dual::Derivative;
+
+/// One block's first-order results at a point.
+#[derive(Clone, Debug)]
+pub(crate) struct BlockEval {
+    pub z: Vec<f64>,
+    pub y: Vec<f64>,
+    pub a: DMatrix<f64>,
+    pub r: Vec<f64>,
+    pub jr: DMatrix<f64>,
+    /// dr/dz = R A.
+    pub jz: DMatrix<f64>,
+}
+
+impl BlockEval {
+    fn new(b: &Block) -> Self {
+        let (nz, ny, nr) = (b.vars.len(), b.dims.len(), b.rows());
+        Self {
+            z: vec![0.0; nz],
+            y: vec![0.0; ny],
+            a: DMatrix::zeros(ny, nz),
+            r: vec![0.0; nr],
+            jr: DMatrix::zeros(nr, ny),
+            jz: DMatrix::zeros(nr, nz),
+        }
+    }
+}
+
+impl Dircon {
+    /// Evaluates block `b` at the global point `z` into `out`. A model
+    /// evaluation that fails (it cannot with checked sizes) yields NaN,
+    /// which the solver reports by name.
+    pub(crate) fn eval_block(&mut self, b: usize, z: &[f64], out: &mut BlockEval) {
+        let block = &self.blocks[b];
+        for (l, &g) in block.vars.iter().enumerate() {
+            out.z[l] = z[g];
+        }
+        block.map(&out.z, &mut out.y, &mut out.a);
+        if block
+            .rows_at(&mut self.ev, &out.y, &mut out.r, &mut out.jr)
+            .is_err()
+        {
+            out.r.fill(f64::NAN);
+        }
+        out.jr.mul_to(&out.a, &mut out.jz);
+        if let Some((s, k, ds)) = block.row_scale(&out.z) {
+            for r in 0..out.r.len() {
+                for c in 0..out.jz.ncols() {
+                    out.jz[(r, c)] *= s;
+                }
+                out.jz[(r, k)] += ds * out.r[r];
+                out.r[r] *= s;
+            }
+        }
+    }
+
+    /// Block `b`'s Hessian `sum_r mu_r d2 r / dz2` (dense, local order).
+    pub(crate) fn block_hessian(&mut self, b: usize, ev: &BlockEval, mu: &[f64]) -> DMatrix<f64> {
+        let block = &self.blocks[b];
+        let d = block.dims;
+        let ny = d.len();
+        let nseed = 2 * d.nv;
+        let mut hy = DMatrix::<f64>::zeros(ny, ny);
+        let mut y = vec![HessianDual::from_re(0.0); ny];
+        let mut r = vec![HessianDual::from_re(0.0); block.rows()];
+        let mut jr = DMatrix::from_element(block.rows(), ny, HessianDual::from_re(0.0));
+        let mut start = 0;
+        while start < nseed {
+            for (i, yi) in y.iter_mut().enumerate() {
+                let eps = if (start..start + HESSIAN_CHUNK).contains(&i) && i < nseed {
+                    let mut e = SVector::<f64, HESSIAN_CHUNK>::zeros();
+                    e[i - start] = 1.0;
+                    Derivative::some(e)
+                } else {
+                    Derivative::none()
+                };
+                *yi = HessianDual::new(ev.y[i], eps);
+            }
+            if block
+                .rows_at(&mut self.ev_dual, &y, &mut r, &mut jr)
+                .is_err()
+            {
+                hy.fill(f64::NAN);
+                break;
+            }
+            for (row, &m) in mu.iter().enumerate() {
+                if m == 0.0 {
+                    continue;
+                }
+                for j in 0..ny {
+                    if let Some(e) = &jr[(row, j)].eps.0 {
+                        for k in 0..HESSIAN_CHUNK.min(nseed - start) {
+                            hy[(j, start + k)] += m * e[k];
+                        }
+                    }
+                }
+            }
+            start += HESSIAN_CHUNK;
+        }
+        // Columns beyond the seeds come from symmetry; seeded pairs are
+        // averaged (they agree up to rounding).
+        for i in 0..nseed {
+            for j in 0..ny {
+                if j >= nseed {
+                    hy[(i, j)] = hy[(j, i)];
+                } else if j > i {
+                    let s = 0.5 * (hy[(i, j)] + hy[(j, i)]);
+                    hy[(i, j)] = s;
+                    hy[(j, i)] = s;
+                }
+            }
+        }
+        let mut hz = ev.a.transpose() * &hy * &ev.a;
+        let g: Vec<f64> = (0..ny)
+            .map(|j| (0..block.rows()).map(|r| mu[r] * ev.jr[(r, j)]).sum())
+            .collect();
+        block.map_curvature(&ev.z, &g, &mut hz);
+        if let Some((s, k, ds)) = block.row_scale(&ev.z) {
+            // d2 (s r) = s d2 r + ds (e_k grad^T + grad e_k^T), with grad
+            // the gradient of the unscaled mu^T r, A^T g.
+            let grad = ev.a.transpose() * nalgebra::DVector::from_column_slice(&g);
+            hz *= s;
+            for c in 0..ev.z.len() {
+                hz[(k, c)] += ds * grad[c];
+                hz[(c, k)] += ds * grad[c];
+            }
+        }
+        hz
+    }
+
+    pub(crate) fn new_block_evals(&self) -> Vec<BlockEval> {
+        self.blocks.iter().map(BlockEval::new).collect()
+    }
+
+    pub fn num_rows(&self) -> usize {
+        self.blocks.iter().map(|b| b.rows()).sum::<usize>() + self.linear.len()
+    }
+}
+
+/// [`Dircon`] with its evaluation caches, as the solver sees it.
+pub struct DirconNlp {
+    pub problem: Dircon,
+    evals: Vec<BlockEval>,
+    cached_z: Option<Vec<f64>>,
+}
+
+impl DirconNlp {
+    pub fn new(problem: Dircon) -> Self {
+        let evals = problem.new_block_evals();
+        Self {
+            problem,
+            evals,
+            cached_z: None,
+        }
+    }
+
+    fn ensure(&mut self, z: &[f64]) {
+        if self.cached_z.as_deref() == Some(z) {
+            return;
+        }
+        for b in 0..self.evals.len() {
+            let mut ev =
+                std::mem::replace(&mut self.evals[b], BlockEval::new(&self.problem.blocks[b]));
+            self.problem.eval_block(b, z, &mut ev);
+            self.evals[b] = ev;
+        }
+        self.cached_z = Some(z.to_vec());
+    }
+}
+
+impl Nlp for DirconNlp {
+    fn num_variables(&self) -> usize {
+        self.problem.layout.n
+    }
+
+    fn num_constraints(&self) -> usize {
+        self.problem.num_rows()
+    }
+
+    fn variable_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        lower.copy_from_slice(&self.problem.lower);
+        upper.copy_from_slice(&self.problem.upper);
+    }
+
+    fn constraint_bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
+        let mut k = 0;
+        for b in &self.problem.blocks {
+            lower[k..k + b.rows()].copy_from_slice(&b.lower);
+            upper[k..k + b.rows()].copy_from_slice(&b.upper);
+            k += b.rows();
+        }
+        for l in &self.problem.linear {
+            lower[k] = l.lower;
+            upper[k] = l.upper;
+            k += 1;
+        }
+    }
+
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        let mut row = 0;
+        for b in &self.problem.blocks {
+            for r in 0..b.rows() {
+                for &v in &b.vars {
+                    out.push((row + r, v));
+                }
+            }
+            row += b.rows();
+        }
+        for l in &self.problem.linear {
+            for &(v, _) in &l.terms {
+                out.push((row, v));
+            }
+            row += 1;
+        }
+        out
+    }
+
+    fn hessian_structure(&self) -> Option<Vec<(usize, usize)>> {
+        let mut out = self.problem.objective.hessian_structure();
+        for b in &self.problem.blocks {
+            for i in 0..b.vars.len() {
+                for j in i..b.vars.len() {
+                    out.push((b.vars[i], b.vars[j]));
+                }
+            }
+        }
+        Some(out)
+    }
+
+    fn objective(&mut self, z: &[f64]) -> f64 {
+        self.problem.objective.value(z)
+    }
+
+    fn gradient(&mut self, z: &[f64], grad: &mut [f64]) {
+        self.problem.objective.gradient(z, grad);
+    }
+
+    fn constraints(&mut self, z: &[f64], c: &mut [f64]) {
+        self.ensure(z);
+        let mut k = 0;
+        for ev in &self.evals {
+            c[k..k + ev.r.len()].copy_from_slice(&ev.r);
+            k += ev.r.len();
+        }
+        for l in &self.problem.linear {
+            c[k] = l.terms.iter().map(|&(i, a)| a * z[i]).sum();
+            k += 1;
+        }
+    }
+
+    fn jacobian_values(&mut self, z: &[f64], values: &mut [f64]) {
+        self.ensure(z);
+        let mut k = 0;
+        for ev in &self.evals {
+            for r in 0..ev.jz.nrows() {
+                for c in 0..ev.jz.ncols() {
+                    values[k] = ev.jz[(r, c)];
+                    k += 1;
+                }
+            }
+        }
+        for l in &self.problem.linear {
+            for &(_, a) in &l.terms {
+                values[k] = a;
+                k += 1;
+            }
+        }
+    }
+
+    fn hessian_values(&mut self, z: &[f64], obj_factor: f64, lambda: &[f64], values: &mut [f64]) {
+        self.ensure(z);
+        let no = self.problem.objective.hessian_structure().len();
+        self.problem
+            .objective
+            .hessian_values(z, obj_factor, &mut values[..no]);
+        let mut k = no;
+        let mut row = 0;
+        for b in 0..self.evals.len() {
+            let nr = self.evals[b].r.len();
+            let mu = &lambda[row..row + nr];
+            let h = if mu.iter().all(|m| *m == 0.0) {
+                None
+            } else {
+                let ev = self.evals[b].clone();
+                Some(self.problem.block_hessian(b, &ev, mu))
+            };
+            let n = self.problem.blocks[b].vars.len();
+            for i in 0..n {
+                for j in i..n {
+                    values[k] = h.as_ref().map_or(0.0, |h| h[(i, j)]);
+                    k += 1;
+                }
+            }
+            row += nr;
+        }
+    }
+
+    fn constraint_name(&self, i: usize) -> Option<String> {
+        let mut row = 0;
+        for b in &self.problem.blocks {
+            if i < row + b.rows() {
+                return b
+                    .row_names
+                    .get(i - row)
+                    .cloned()
+                    .or_else(|| Some(b.name.clone()));
+            }
+            row += b.rows();
+        }
+        self.problem.linear.get(i - row).map(|l| l.name.clone())
+    }
+
+    fn variable_name(&self, j: usize) -> Option<String> {
+        Some(self.problem.variable_name(j))
+    }
+}

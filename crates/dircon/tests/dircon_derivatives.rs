@@ -1,0 +1,114 @@
+//! The assembled constraint Jacobian and Hessian of the Lagrangian against
+//! central finite differences, at random points.
+
+mod hopper;
+use dircon::sqp::Nlp;
+use dircon::transcription::*;
+use hopper::*;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+
+fn random_point(p: &Dircon, rng: &mut StdRng) -> Vec<f64> {
+    let mut z = p.interpolated_guess(&[0.0, 1.0, 0.1, 0.2, 0.05], &[0.1, 0.6, -0.1, -0.2, 0.0]);
+    for x in z.iter_mut() {
+        *x += rng.random_range(-0.3..0.3);
+    }
+    // Time-step ratios stay positive.
+    for &h in &p.layout.h {
+        z[h] = rng.random_range(0.6..1.4);
+    }
+    z
+}
+
+fn dense_jacobian(nlp: &mut DirconNlp, z: &[f64]) -> nalgebra::DMatrix<f64> {
+    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+    let s = nlp.jacobian_structure();
+    let mut vals = vec![0.0; s.len()];
+    nlp.jacobian_values(z, &mut vals);
+    let mut j = nalgebra::DMatrix::zeros(m, n);
+    for (&(r, c), v) in s.iter().zip(vals) {
+        j[(r, c)] += v;
+    }
+    j
+}
+
+#[test]
+fn jacobian_and_hessian_match_finite_differences() {
+    let model = hopper();
+    let problem = Dircon::new(&model, drop_and_land(4)).unwrap();
+    let mut nlp = DirconNlp::new(problem);
+    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+    let mut rng = StdRng::seed_from_u64(3);
+    for _ in 0..3 {
+        let z = random_point(&nlp.problem, &mut rng);
+        let j = dense_jacobian(&mut nlp, &z);
+        let h = 1e-6;
+        let mut worst: f64 = 0.0;
+        for c in 0..n {
+            let (mut zp, mut zm) = (z.clone(), z.clone());
+            zp[c] += h;
+            zm[c] -= h;
+            let (mut cp, mut cm) = (vec![0.0; m], vec![0.0; m]);
+            nlp.constraints(&zp, &mut cp);
+            nlp.constraints(&zm, &mut cm);
+            for r in 0..m {
+                let fd = (cp[r] - cm[r]) / (2.0 * h);
+                let err = (fd - j[(r, c)]).abs() / (1.0 + fd.abs());
+                if err > worst {
+                    worst = err;
+                }
+                assert!(
+                    err < 1e-6,
+                    "d {} / d {}: {} vs fd {}",
+                    nlp.constraint_name(r).unwrap(),
+                    nlp.variable_name(c).unwrap(),
+                    j[(r, c)],
+                    fd
+                );
+            }
+        }
+        eprintln!("jacobian: worst relative error {worst:.1e}");
+
+        // Hessian of sigma f + mu^T c against differences of its gradient.
+        let mu: Vec<f64> = (0..m).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let sigma = 0.7;
+        let s = nlp.hessian_structure().unwrap();
+        let mut vals = vec![0.0; s.len()];
+        nlp.hessian_values(&z, sigma, &mu, &mut vals);
+        let mut hess = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for (&(r, c), v) in s.iter().zip(vals) {
+            hess[(r, c)] += v;
+            if r != c {
+                hess[(c, r)] += v;
+            }
+        }
+        let grad_l = |nlp: &mut DirconNlp, z: &[f64]| -> nalgebra::DVector<f64> {
+            let mut g = vec![0.0; n];
+            nlp.gradient(z, &mut g);
+            let j = dense_jacobian(nlp, z);
+            nalgebra::DVector::from_vec(g) * sigma
+                + j.transpose() * nalgebra::DVector::from_vec(mu.clone())
+        };
+        let mut worst: f64 = 0.0;
+        for c in 0..n {
+            let (mut zp, mut zm) = (z.clone(), z.clone());
+            zp[c] += h;
+            zm[c] -= h;
+            let fd: nalgebra::DVector<f64> =
+                (grad_l(&mut nlp, &zp) - grad_l(&mut nlp, &zm)) / (2.0 * h);
+            for r in 0..n {
+                let err = (fd[r] - hess[(r, c)]).abs() / (1.0 + fd[r].abs());
+                worst = worst.max(err);
+                assert!(
+                    err < 1e-5,
+                    "H[{}, {}]: {} vs fd {}",
+                    nlp.variable_name(r).unwrap(),
+                    nlp.variable_name(c).unwrap(),
+                    hess[(r, c)],
+                    fd[r]
+                );
+            }
+        }
+        eprintln!("hessian: worst relative error {worst:.1e}");
+    }
+}
