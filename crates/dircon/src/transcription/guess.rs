@@ -57,6 +57,34 @@ impl Dircon {
         z
     }
 
+    /// A guess from a user's trajectory: `state(t)` gives the configuration
+    /// and velocity at time `t` (the time steps at the middle of their
+    /// bounds set the knot times); accelerations by differences of the
+    /// velocities, inputs zero, normal forces sharing the weight.
+    pub fn guess_from_trajectory(&self, state: impl Fn(f64) -> (Vec<f64>, Vec<f64>)) -> Vec<f64> {
+        let l = &self.layout;
+        let mut z = self.interpolated_guess(&state(0.0).0, &state(0.0).0);
+        let mut start = 0.0;
+        for (m, ks) in l.knots.iter().enumerate() {
+            let h = z[l.h[m]] * l.h_ref[m];
+            for (k, kv) in ks.iter().enumerate() {
+                let t = start + h * k as f64;
+                let (q, v) = state(t);
+                let (_, v_next) = state(t + 1e-4);
+                for i in 0..l.nv {
+                    if !(m > 0 && k == 0) {
+                        z[kv.q + i] = q[i];
+                    }
+                    z[kv.v + i] = v[i];
+                    z[kv.a + i] = (v_next[i] - v[i]) / 1e-4;
+                }
+            }
+            start += h * (ks.len() - 1) as f64;
+        }
+        self.project(&mut z);
+        z
+    }
+
     /// The force components that are normal forces, in mode `m`.
     fn normal_slots(&self, m: usize) -> Vec<usize> {
         let mode = &self.spec.modes[m];
