@@ -1,5 +1,4 @@
-//! Real-time trajectory streaming to MIT drivers (not yet built).
-fn main() {
-    eprintln!("runtime: not yet implemented");
-    std::process::exit(1);
+//! `runtime`: see the library's documentation and `runtime --help`.
+fn main() -> std::process::ExitCode {
+    runtime::app::main()
 }

@@ -165,11 +165,8 @@ impl DirconNlp {
         if self.cached_z.as_deref() == Some(z) {
             return;
         }
-        for b in 0..self.evals.len() {
-            let mut ev =
-                std::mem::replace(&mut self.evals[b], BlockEval::new(&self.problem.blocks[b]));
-            self.problem.eval_block(b, z, &mut ev);
-            self.evals[b] = ev;
+        for (b, ev) in self.evals.iter_mut().enumerate() {
+            self.problem.eval_block(b, z, ev);
         }
         self.cached_z = Some(z.to_vec());
     }
@@ -289,8 +286,7 @@ impl Nlp for DirconNlp {
             let h = if mu.iter().all(|m| *m == 0.0) {
                 None
             } else {
-                let ev = self.evals[b].clone();
-                Some(self.problem.block_hessian(b, &ev, mu))
+                Some(self.problem.block_hessian(b, &self.evals[b], mu))
             };
             let n = self.problem.blocks[b].vars.len();
             for i in 0..n {

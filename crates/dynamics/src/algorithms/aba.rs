@@ -84,7 +84,12 @@ fn aba_impl<'d, T: Scalar>(
                 (um, dm, ut)
             }
             None => {
-                let d_inv = ia.try_inverse().unwrap_or_else(Matrix6::zeros);
+                // A singular articulated inertia (a massless subtree) has no
+                // forward dynamics: NaN says so rather than a silent zero.
+                let nan = T::zero() / T::zero();
+                let d_inv = ia
+                    .try_inverse()
+                    .unwrap_or_else(|| Matrix6::from_element(nan));
                 let ut = Vector6::from_column_slice(&tau_j[..6]) - pa;
                 (ia, d_inv, ut)
             }
