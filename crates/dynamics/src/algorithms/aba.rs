@@ -111,8 +111,7 @@ fn aba_impl<'d, T: Scalar>(
                     (ia_a, pa + ia_a * c + u0 * (u_tau[0] * d_inv[(0, 0)]))
                 }
             };
-            let x = data.li_m_i[i].inverse().action_matrix();
-            data.ia[p] += x.transpose() * ia_a * x;
+            data.ia[p] += data.li_m_i[i].act_inertia_matrix(&ia_a);
             let fp = data.li_m_i[i].act_force(&Force::from_vector(&pa_a));
             data.pa[p] += fp.to_vector();
         }

@@ -28,25 +28,27 @@ use crate::model::Model;
 use crate::spatial::{Force, Motion, Scalar, skew};
 use nalgebra::{Matrix3, Matrix6, Vector6};
 
-/// `[v x]`: the motion cross-product matrix.
-fn motion_cross<T: Scalar>(v: &Motion<T>) -> Matrix6<T> {
-    let mut m = Matrix6::zeros();
+/// `B = [v x*] I - I [v x] + H(I v)`, with `H(h) d = d x* h`, by 3x3
+/// blocks: `[v x] = [[W, V], [0, W]]` and `[v x*] = [[W, 0], [V, W]]` for
+/// `W = [w]x`, `V = [v]x`.
+fn b_matrix<T: Scalar>(v: &Motion<T>, i: &Matrix6<T>, h: &Force<T>) -> Matrix6<T> {
     let w = skew(&v.angular);
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&v.linear));
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
-    m
-}
-
-/// `H(h)` with `H(h) d = d x* h`.
-fn force_bar<T: Scalar>(h: &Force<T>) -> Matrix6<T> {
-    let mut m = Matrix6::zeros();
-    let hl: Matrix3<T> = -skew(&h.linear);
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&hl);
-    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&hl);
-    m.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(-skew(&h.angular)));
-    m
+    let vl = skew(&v.linear);
+    let a: Matrix3<T> = i.fixed_view::<3, 3>(0, 0).into_owned();
+    let b: Matrix3<T> = i.fixed_view::<3, 3>(0, 3).into_owned();
+    let c: Matrix3<T> = i.fixed_view::<3, 3>(3, 3).into_owned();
+    let bt = b.transpose();
+    let hl = skew(&h.linear);
+    let ha = skew(&h.angular);
+    let mut out = Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(w * a - a * w));
+    out.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&(w * b - a * vl - b * w - hl));
+    out.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(vl * a + w * bt - bt * w - hl));
+    out.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(vl * b + w * c - bt * vl - c * w - ha));
+    out
 }
 
 /// The derivatives of `tau = RNEA(q, v, a, fext)` into `data.dtau_dq`
@@ -88,11 +90,10 @@ pub fn rnea_derivatives<T: Scalar>(
         if let Some(fe) = fext {
             f -= o.act_force(&fe[i]);
         }
-        let vx = motion_cross(&ov);
         d.ov[i] = ov;
         d.oa[i] = oa;
         d.y[i] = oim;
-        d.b[i] = -vx.transpose() * oim - oim * vx + force_bar(&h);
+        d.b[i] = b_matrix(&ov, &oim, &h);
         d.f[i] = f;
         for c in 0..j.kind.nv() {
             let s = j.kind.axis_motion().unwrap_or_else(|| unit_motion(c));

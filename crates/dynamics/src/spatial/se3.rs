@@ -110,6 +110,26 @@ impl<T: Scalar> Se3<T> {
         )
     }
 
+    /// A 6x6 inertia-like matrix (motion to force) expressed in `b`,
+    /// re-expressed in `a`: `X* I X^-1`, computed by 3x3 blocks (rotate,
+    /// then shift the origin) instead of two 6x6 products.
+    pub fn act_inertia_matrix(&self, i: &Matrix6<T>) -> Matrix6<T> {
+        let r = &self.rotation;
+        let rt = r.transpose();
+        let a: Matrix3<T> = r * i.fixed_view::<3, 3>(0, 0) * rt;
+        let b: Matrix3<T> = r * i.fixed_view::<3, 3>(0, 3) * rt;
+        let c: Matrix3<T> = r * i.fixed_view::<3, 3>(3, 3) * rt;
+        let px = skew(&self.translation);
+        let bp = b - a * px;
+        let cp = c - b.transpose() * px + px * bp;
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&bp);
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&bp.transpose());
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&cp);
+        out
+    }
+
     /// The 6x6 matrix that maps motions of `b` to motions of `a`.
     pub fn action_matrix(&self) -> Matrix6<T> {
         let mut x = Matrix6::zeros();
