@@ -258,8 +258,12 @@ impl Dircon {
                 .map(|s| (s.point_slot, s.axis.index()))
                 .collect();
             let nf = forces.len();
-            // Anchors of the contact rows (position constraints).
-            let mut anchor_vars = Vec::new();
+            // Anchors of the contact rows (position constraints): each
+            // anchor variable once in the block (a variable listed twice
+            // would count its Hessian pairs wrongly), each row's offset
+            // moved into its bounds: p - x = offset.
+            let mut anchor_vars: Vec<usize> = Vec::new();
+            let mut offsets = Vec::new();
             let mut contact_rows = Vec::new();
             for s in slots {
                 let anchor = &mode.contacts[s.contact].points[s.point]
@@ -269,15 +273,23 @@ impl Dircon {
                     .expect("slot built from this axis")
                     .anchor;
                 let a = match anchor {
-                    Anchor::Fixed(v) => Ok(*v),
+                    Anchor::Fixed(v) => {
+                        offsets.push(0.0);
+                        Ok(*v)
+                    }
                     Anchor::Variable { name, offset } => {
                         let idx = l
                             .extra(name)
                             .ok_or_else(|| E::UnknownVariable(name.clone()))?;
-                        // The offset shifts the target: p - (x + offset).
-                        let _ = offset;
-                        anchor_vars.push((idx, *offset));
-                        Err(anchor_vars.len() - 1)
+                        offsets.push(*offset);
+                        let k = anchor_vars
+                            .iter()
+                            .position(|&i| i == idx)
+                            .unwrap_or_else(|| {
+                                anchor_vars.push(idx);
+                                anchor_vars.len() - 1
+                            });
+                        Err(k)
                     }
                 };
                 contact_rows.push((s.point_slot, s.axis.index(), a));
@@ -317,20 +329,15 @@ impl Dircon {
                     let mut vars = range(kv.q, nv);
                     vars.extend(range(kv.v, nv));
                     vars.extend(range(kv.a, nv));
-                    vars.extend(anchor_vars.iter().map(|(i, _)| *i));
+                    vars.extend(anchor_vars.iter().copied());
                     let mut row_names = Vec::new();
                     for what in ["position", "velocity", "acceleration"] {
                         for s in slots {
                             row_names.push(format!("contact_{what}{tag}.{}", slot_name(s)));
                         }
                     }
-                    // Offsets of variable anchors move into the bounds.
                     let mut lower = vec![0.0; 3 * nf];
-                    for (r, (_, _, a)) in contact_rows.iter().enumerate() {
-                        if let Err(i) = a {
-                            lower[r] = anchor_vars[*i].1;
-                        }
-                    }
+                    lower[..nf].copy_from_slice(&offsets);
                     self.blocks.push(Block {
                         kind: BlockKind::Contact,
                         name: format!("contact{tag}"),
