@@ -14,12 +14,45 @@ fn main() {
     } else {
         GaitKind::Symmetric
     };
-    let gp = GaitProblem::new(&model, kind, GaitConfig::default()).unwrap();
+    let config = match std::env::var("PROBE_CONFIG") {
+        Ok(path) => GaitConfig::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap(),
+        Err(_) => GaitConfig::default(),
+    };
+    let gp = GaitProblem::new(&model, kind, config).unwrap();
     let problem = Dircon::new(&model, gp.spec.clone()).unwrap();
-    let mut end = gp.standing.clone();
-    end[0] += gp.config.stride_m;
-    let z0 = problem.interpolated_guess(&gp.standing, &end);
+    let z0 = gp.walking_guess(&model, &problem).unwrap();
     let mut nlp = DirconNlp::new(problem);
+    nlp.curvature = match std::env::var("PROBE_CURV").as_deref() {
+        Ok("exact") => Curvature::Exact,
+        Ok("obj") => Curvature::ObjectiveOnly,
+        _ => Curvature::BlockProjected,
+    };
+    if std::env::var("PROBE_GUESS").is_ok() {
+        use dircon::sqp::Nlp;
+        let m = nlp.num_constraints();
+        let (mut c, mut lo, mut hi) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        nlp.constraints(&z0, &mut c);
+        nlp.constraint_bounds(&mut lo, &mut hi);
+        let mut names: Vec<String> = nlp
+            .problem
+            .blocks
+            .iter()
+            .flat_map(|b| b.row_names.clone())
+            .collect();
+        names.extend(nlp.problem.linear.iter().map(|l| l.name.clone()));
+        let mut v: Vec<(f64, usize)> = (0..m)
+            .map(|i| ((lo[i] - c[i]).max(c[i] - hi[i]).max(0.0), i))
+            .collect();
+        v.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (x, i) in v.iter().take(25) {
+            println!("{x:10.3e} {} = {:.4}", names[*i], c[*i]);
+        }
+        for (j, x) in z0.iter().enumerate() {
+            if x.abs() > 30.0 {
+                println!("big {} = {x}", nlp.problem.variable_name(j));
+            }
+        }
+    }
     let t = std::time::Instant::now();
     let rep = nlp.equality_rank_check(&z0, 1e-9);
     println!(
@@ -30,7 +63,11 @@ fn main() {
         rep.dependent
     );
     let settings = SqpSettings {
-        verbosity: Verbosity::Iterations,
+        verbosity: if std::env::var("PROBE_DETAIL").is_ok() {
+            Verbosity::Detailed
+        } else {
+            Verbosity::Iterations
+        },
         max_iter: 150,
         ..SqpSettings::default()
     };

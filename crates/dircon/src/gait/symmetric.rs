@@ -35,7 +35,7 @@ pub enum GaitKind {
     Baseline,
 }
 
-const LEG_JOINTS: [&str; 3] = ["hip_pitch", "knee", "ankle"];
+pub(crate) const LEG_JOINTS: [&str; 3] = ["hip_pitch", "knee", "ankle"];
 
 /// A gait problem: its declaration and what the outputs need to know.
 pub struct GaitProblem {

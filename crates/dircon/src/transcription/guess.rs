@@ -1,8 +1,11 @@
-//! Initial guesses: straight-line interpolation between two poses, and a
+//! Initial guesses: straight-line interpolation between two poses, a
+//! user's motion with its inputs and forces by inverse dynamics, and a
 //! seeded random perturbation of a guess (the paper started from
 //! normalised random trajectories).
 
+use super::point::PointEval;
 use super::problem::Dircon;
+use nalgebra::DMatrix;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -60,7 +63,8 @@ impl Dircon {
     /// A guess from a user's trajectory: `state(t)` gives the configuration
     /// and velocity at time `t` (the time steps at the middle of their
     /// bounds set the knot times); accelerations by differences of the
-    /// velocities, inputs zero, normal forces sharing the weight.
+    /// velocities, inputs and contact forces by inverse dynamics (see
+    /// [`Dircon::fill_inverse_dynamics`]).
     pub fn guess_from_trajectory(&self, state: impl Fn(f64) -> (Vec<f64>, Vec<f64>)) -> Vec<f64> {
         let l = &self.layout;
         let mut z = self.interpolated_guess(&state(0.0).0, &state(0.0).0);
@@ -81,8 +85,71 @@ impl Dircon {
             }
             start += h * (ks.len() - 1) as f64;
         }
+        self.fill_inverse_dynamics(&mut z);
         self.project(&mut z);
         z
+    }
+
+    /// Sets every knot's inputs and contact forces to the least-squares
+    /// solution of its dynamics `B u + J^T lambda = RNEA(q, v, a)` (exact
+    /// when the columns span the rows, as for a planar biped on one flat
+    /// foot: three base rows fix the three force components, the joint rows
+    /// the torques), the collocation-point forces to the mean of their
+    /// knots', the velocity corrections and impulses to zero. A guess whose
+    /// dynamics already hold makes the first SQP step a correction, not a
+    /// leap (from zero inputs and shared normal forces, the first step on
+    /// the biped's gait was 470 long and the QPs failed after it).
+    pub fn fill_inverse_dynamics(&self, z: &mut [f64]) {
+        let l = &self.layout;
+        let nv = l.nv;
+        let mut ev = PointEval::<f64>::new(&self.model, &self.point_frames)
+            .expect("the problem's frames were checked when it was built");
+        for (m, ks) in l.knots.iter().enumerate() {
+            let slots = &l.slots[m];
+            let cols = l.nu + slots.len();
+            for kv in ks {
+                let (q, v, a) = (
+                    &z[kv.q..kv.q + nv],
+                    &z[kv.v..kv.v + nv],
+                    &z[kv.a..kv.a + nv],
+                );
+                if ev.eval(q, v, a, &[], &[], true).is_err() {
+                    continue; // a non-finite guess: leave it to the solver's checks
+                }
+                let mut basis = DMatrix::zeros(nv, cols);
+                for (j, &c) in self.actuated_v.iter().enumerate() {
+                    basis[(c, j)] = 1.0;
+                }
+                for (s, slot) in slots.iter().enumerate() {
+                    let jac = &ev.points[slot.point_slot].jacobian;
+                    for c in 0..nv {
+                        basis[(c, l.nu + s)] = jac[(slot.axis.index(), c)];
+                    }
+                }
+                // Normal equations with a whisper of damping: unique even
+                // when the columns are dependent.
+                let mut normal = basis.transpose() * &basis;
+                for i in 0..cols {
+                    normal[(i, i)] += 1e-9;
+                }
+                let rhs = basis.transpose() * &ev.dynamics;
+                let Some(x) = normal.cholesky().map(|c| c.solve(&rhs)) else {
+                    continue;
+                };
+                z[kv.u..kv.u + l.nu].copy_from_slice(&x.as_slice()[..l.nu]);
+                z[kv.lambda..kv.lambda + slots.len()].copy_from_slice(&x.as_slice()[l.nu..]);
+            }
+            for (k, iv) in l.intervals[m].iter().enumerate() {
+                let (a, b) = (ks[k].lambda, ks[k + 1].lambda);
+                for s in 0..slots.len() {
+                    z[iv.lambda_bar + s] = 0.5 * (z[a + s] + z[b + s]);
+                    z[iv.gamma + s] = 0.0;
+                }
+            }
+        }
+        for (t, &imp) in l.impulse.iter().enumerate() {
+            z[imp..imp + l.slots[t + 1].len()].fill(0.0);
+        }
     }
 
     /// The force components that are normal forces, in mode `m`.

@@ -20,7 +20,7 @@ pub mod spec;
 pub use diagnostics::RankReport;
 pub use error::TranscriptionError;
 pub use layout::{ForceSlot, IntervalVars, KnotVars, Layout};
-pub use nlp::DirconNlp;
+pub use nlp::{Curvature, DirconNlp};
 pub use problem::{Dircon, LinearRow};
 pub use solution::{Knot, ModeTrajectory, Trajectory};
 pub use solve::{DirconSolve, solve};

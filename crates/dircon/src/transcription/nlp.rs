@@ -144,9 +144,27 @@ impl Dircon {
     }
 }
 
+/// Which curvature of the constraints the Hessian of the Lagrangian holds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Curvature {
+    /// The exact second derivatives of every block.
+    Exact,
+    /// Each block's multiplier-weighted Hessian projected onto the
+    /// positive semidefinite cone (negative eigenvalues clipped to zero):
+    /// a sum of such blocks is positive semidefinite, so the QP needs no
+    /// large shift. The exact Hessian of the gait is so indefinite far from
+    /// a solution that the solver's convexification shifted it by 1e3 to
+    /// 4e7 and the QP steps vanished (measured).
+    #[default]
+    BlockProjected,
+    /// The objective's Hessian only (Gauss-Newton-like).
+    ObjectiveOnly,
+}
+
 /// [`Dircon`] with its evaluation caches, as the solver sees it.
 pub struct DirconNlp {
     pub problem: Dircon,
+    pub curvature: Curvature,
     evals: Vec<BlockEval>,
     cached_z: Option<Vec<f64>>,
 }
@@ -156,6 +174,7 @@ impl DirconNlp {
         let evals = problem.new_block_evals();
         Self {
             problem,
+            curvature: Curvature::default(),
             evals,
             cached_z: None,
         }
@@ -283,10 +302,14 @@ impl Nlp for DirconNlp {
         for b in 0..self.evals.len() {
             let nr = self.evals[b].r.len();
             let mu = &lambda[row..row + nr];
-            let h = if mu.iter().all(|m| *m == 0.0) {
+            let h = if mu.iter().all(|m| *m == 0.0) || self.curvature == Curvature::ObjectiveOnly {
                 None
             } else {
-                Some(self.problem.block_hessian(b, &self.evals[b], mu))
+                let h = self.problem.block_hessian(b, &self.evals[b], mu);
+                Some(match self.curvature {
+                    Curvature::BlockProjected => project_psd(h),
+                    _ => h,
+                })
             };
             let n = self.problem.blocks[b].vars.len();
             for i in 0..n {
@@ -317,4 +340,15 @@ impl Nlp for DirconNlp {
     fn variable_name(&self, j: usize) -> Option<String> {
         Some(self.problem.variable_name(j))
     }
+}
+
+/// The nearest positive semidefinite matrix (Frobenius norm): the
+/// eigen-decomposition with its negative eigenvalues set to zero.
+fn project_psd(h: nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
+    let eig = nalgebra::SymmetricEigen::new(h);
+    if eig.eigenvalues.iter().all(|&l| l >= 0.0) {
+        return eig.recompose();
+    }
+    let clipped = eig.eigenvalues.map(|l| l.max(0.0));
+    &eig.eigenvectors * nalgebra::DMatrix::from_diagonal(&clipped) * eig.eigenvectors.transpose()
 }

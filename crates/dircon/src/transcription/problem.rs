@@ -34,6 +34,8 @@ pub struct Dircon {
     pub upper: Vec<f64>,
     /// Frames of the registered points, in point order.
     pub point_frames: Vec<usize>,
+    /// Velocity index of each actuated joint, in input order.
+    pub actuated_v: Vec<usize>,
     pub(crate) ev: PointEval<f64>,
     pub(crate) ev_dual: PointEval<HessianDual>,
 }
@@ -155,6 +157,7 @@ impl Dircon {
             linear: Vec::new(),
             objective: Objective::default(),
             point_frames,
+            actuated_v: actuated.clone(),
             spec,
         };
         this.set_bounds()?;
