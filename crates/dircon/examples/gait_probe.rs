@@ -25,6 +25,9 @@ fn main() {
     nlp.curvature = match std::env::var("PROBE_CURV").as_deref() {
         Ok("exact") => Curvature::Exact,
         Ok("obj") => Curvature::ObjectiveOnly,
+        Ok(t) if t.starts_with("ad") => Curvature::Adaptive {
+            threshold: t[2..].parse().unwrap(),
+        },
         _ => Curvature::BlockProjected,
     };
     if std::env::var("PROBE_GUESS").is_ok() {

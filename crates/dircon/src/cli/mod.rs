@@ -1,6 +1,9 @@
 //! Subcommands and the mapping of failures to exit codes.
 
+mod compare;
 mod model;
+mod plan;
+mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::fmt;
@@ -15,8 +18,14 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Plan a gait (default: the paper's symmetric gait) and write out/.
+    Plan(plan::PlanArgs),
+    /// Plan the symmetric gait and the original-DIRCON baseline and compare them.
+    Compare(compare::CompareArgs),
     /// Print a model's links, joints, mass and frames, and evaluate its dynamics.
     Model(model::ModelArgs),
+    /// Track a planned gait with PD drivers in the rapier3d physics engine.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Why a command failed; each kind has its exit code.
@@ -26,6 +35,9 @@ pub enum Failure {
     BadInput(anyhow::Error),
     /// A bug (exit 1).
     Internal(anyhow::Error),
+    /// The optimisation did not converge or the problem is infeasible
+    /// (exit 3).
+    NotConverged(anyhow::Error),
 }
 
 impl Failure {
@@ -33,6 +45,7 @@ impl Failure {
         match self {
             Failure::Internal(_) => 1,
             Failure::BadInput(_) => 2,
+            Failure::NotConverged(_) => 3,
         }
     }
 }
@@ -40,13 +53,18 @@ impl Failure {
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Failure::BadInput(e) | Failure::Internal(e) => write!(f, "{e:#}"),
+            Failure::BadInput(e) | Failure::Internal(e) | Failure::NotConverged(e) => {
+                write!(f, "{e:#}")
+            }
         }
     }
 }
 
 pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
+        Command::Plan(args) => plan::run(args),
+        Command::Compare(args) => compare::run(args),
         Command::Model(args) => model::run(args),
+        Command::Simulate(args) => simulate::run(args),
     }
 }

@@ -9,9 +9,8 @@ use dynamics::{
 use serde_json::{Value, json};
 use std::path::PathBuf;
 
-/// The reference biped, built into the binary so that every command works
-/// from any directory.
-pub const BIPED_URDF: &str = include_str!("../../../../models/biped.urdf");
+/// The reference biped, built into the binary.
+pub const BIPED_URDF: &str = dircon::plan::DEFAULT_URDF;
 
 #[derive(Copy, Clone, Debug, ValueEnum)]
 pub enum Root {

@@ -145,7 +145,7 @@ impl Dircon {
 }
 
 /// Which curvature of the constraints the Hessian of the Lagrangian holds.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Curvature {
     /// The exact second derivatives of every block.
     Exact,
@@ -159,6 +159,10 @@ pub enum Curvature {
     BlockProjected,
     /// The objective's Hessian only (Gauss-Newton-like).
     ObjectiveOnly,
+    /// Projected while some block's residual exceeds the threshold, exact
+    /// once every block nearly holds (where the exact Hessian gives fast
+    /// local convergence and projection only linear).
+    Adaptive { threshold: f64 },
 }
 
 /// [`Dircon`] with its evaluation caches, as the solver sees it.
@@ -299,6 +303,17 @@ impl Nlp for DirconNlp {
             .hessian_values(z, obj_factor, &mut values[..no]);
         let mut k = no;
         let mut row = 0;
+        let project = match self.curvature {
+            Curvature::BlockProjected => true,
+            Curvature::Adaptive { threshold } => {
+                self.evals.iter().zip(&self.problem.blocks).any(|(ev, b)| {
+                    ev.r.iter()
+                        .zip(b.lower.iter().zip(&b.upper))
+                        .any(|(&r, (&lo, &hi))| lo - r > threshold || r - hi > threshold)
+                })
+            }
+            _ => false,
+        };
         for b in 0..self.evals.len() {
             let nr = self.evals[b].r.len();
             let mu = &lambda[row..row + nr];
@@ -306,10 +321,7 @@ impl Nlp for DirconNlp {
                 None
             } else {
                 let h = self.problem.block_hessian(b, &self.evals[b], mu);
-                Some(match self.curvature {
-                    Curvature::BlockProjected => project_psd(h),
-                    _ => h,
-                })
+                Some(if project { project_psd(h) } else { h })
             };
             let n = self.problem.blocks[b].vars.len();
             for i in 0..n {
