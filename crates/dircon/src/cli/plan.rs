@@ -77,7 +77,7 @@ impl PlanInputs {
             time_limit: self.time_limit,
             max_iter: self.max_iter,
         };
-        if !(options.time_limit > 0.0) || options.max_iter == 0 {
+        if options.time_limit.is_nan() || options.time_limit <= 0.0 || options.max_iter == 0 {
             return Err(Failure::BadInput(anyhow!(
                 "--time-limit and --max-iter must be positive"
             )));
