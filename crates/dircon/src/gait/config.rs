@@ -93,7 +93,7 @@ impl GaitConfig {
         let cfg: Self = toml::from_str(text).map_err(|e| {
             let line = e
                 .span()
-                .map(|s| text[..s.start.min(text.len())].lines().count().max(1))
+                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
                 .map_or(String::new(), |l| format!("line {l}: "));
             format!("{line}{}", e.message())
         })?;
