@@ -30,6 +30,33 @@ fn main() {
         },
         _ => Curvature::BlockProjected,
     };
+    if std::env::var("PROBE_TIME").is_ok() {
+        use dircon::sqp::Nlp;
+        let m = nlp.num_constraints();
+        let nh = nlp.hessian_structure().unwrap().len();
+        let nj = nlp.jacobian_structure().len();
+        let mu = vec![0.3; m];
+        let mut hv = vec![0.0; nh];
+        let mut jv = vec![0.0; nj];
+        let mut c = vec![0.0; m];
+        let mut z = z0.clone();
+        for curv in [Curvature::Exact, Curvature::BlockProjected] {
+            nlp.curvature = curv;
+            let t = std::time::Instant::now();
+            for r in 0..5 {
+                z[0] += 1e-9 * r as f64;
+                nlp.constraints(&z, &mut c);
+                nlp.jacobian_values(&z, &mut jv);
+            }
+            let tj = t.elapsed().as_secs_f64() / 5.0;
+            let t = std::time::Instant::now();
+            for _ in 0..5 {
+                nlp.hessian_values(&z, 1.0, &mu, &mut hv);
+            }
+            println!("{curv:?}: c+J {:.1} ms, H {:.1} ms", 1e3 * tj, 1e3 * t.elapsed().as_secs_f64() / 5.0);
+        }
+        return;
+    }
     if std::env::var("PROBE_GUESS").is_ok() {
         use dircon::sqp::Nlp;
         let m = nlp.num_constraints();

@@ -1,12 +1,248 @@
-//! `dircon simulate`: being written (issue 10).
+//! `dircon simulate`: the planned gait tracked by PD drivers in rapier3d
+//! for N cycles (paper section 5.2; crates/sim does the work), the report
+//! printed and written to `summary.json`; `--compare` simulates the
+//! symmetric and the baseline gait and prints section 5.4's comparison.
+//!
+//! Exit codes: 2 for a missing or malformed trajectory, configuration or
+//! URDF (the message names the file and line), 3 when the robot fell (the
+//! plan cannot be walked: as with a plan that did not converge, the output
+//! is written but the gait is not usable), 1 for a bug.
 
 use super::Failure;
+use anyhow::anyhow;
+use sim::{Report, SimConfig, SimError, Trajectory, TrajectoryError};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
-pub struct SimulateArgs {}
+pub struct SimulateArgs {
+    /// The gait cycle to play: `dircon plan`'s 100 Hz trajectory.csv.
+    #[arg(long, default_value = "out/trajectory.csv")]
+    pub trajectory: PathBuf,
+    /// Gait cycles to play [default: the configuration's, 10].
+    #[arg(long)]
+    pub cycles: Option<usize>,
+    /// Where summary.json goes (with --compare: symmetric/ and baseline/).
+    #[arg(long, default_value = "out/sim")]
+    pub out: PathBuf,
+    /// Simulation settings: crates/sim's TOML (step, gains per joint,
+    /// friction, fall thresholds) [default: built in].
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// The robot's URDF [default: the built-in models/biped.urdf].
+    #[arg(long)]
+    pub urdf: Option<PathBuf>,
+    /// Multiply every PD gain by this (0.1: drivers too soft to track).
+    #[arg(long, default_value_t = 1.0)]
+    pub gain_scale: f64,
+    /// Track with PD alone, without the planned torque as feedforward.
+    #[arg(long)]
+    pub no_feedforward: bool,
+    /// Simulate the symmetric and the baseline gait and compare them.
+    #[arg(long)]
+    pub compare: bool,
+    /// With --compare: the symmetric gait's trajectory.
+    #[arg(long, default_value = "out/trajectory.csv")]
+    pub symmetric: PathBuf,
+    /// With --compare: the baseline gait's trajectory.
+    #[arg(long, default_value = "out/baseline/trajectory.csv")]
+    pub baseline: PathBuf,
+    /// Print the summary as JSON on stdout instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Print nothing but errors (the files are still written).
+    #[arg(long)]
+    pub quiet: bool,
+}
 
-pub fn run(_args: SimulateArgs) -> Result<(), Failure> {
-    Err(Failure::Internal(anyhow::anyhow!(
-        "`dircon simulate` is not written yet"
-    )))
+/// The paper's section 5.4, measured in its simulation, for reference:
+/// (specific resistance, peak torque N m) of the symmetric gait and the
+/// baseline.
+const PAPER: [(&str, f64, f64); 2] = [("symmetric", 0.772, 8.4), ("baseline", 1.299, 10.2)];
+
+pub fn run(args: SimulateArgs) -> Result<(), Failure> {
+    let urdf = match &args.urdf {
+        Some(path) => std::fs::read_to_string(path).map_err(|e| {
+            Failure::BadInput(anyhow!("cannot read URDF {}: {e}", path.display()))
+        })?,
+        None => super::model::BIPED_URDF.to_string(),
+    };
+    let config = config(&args)?;
+    let runs: Vec<(&str, &Path)> = if args.compare {
+        vec![("symmetric", &args.symmetric), ("baseline", &args.baseline)]
+    } else {
+        vec![("", &args.trajectory)]
+    };
+    let mut reports = Vec::new();
+    for (name, path) in &runs {
+        let trajectory = Trajectory::load(path).map_err(|e| bad_trajectory(e, path))?;
+        let report = sim::track(&urdf, &trajectory, &config)
+            .map_err(|e| sim_failure(e, path))?
+            .report;
+        let summary = summary_json(&report, path, &config, &args)?;
+        write_summary(&args.out.join(name), &summary)?;
+        reports.push((*name, summary, report));
+    }
+    if args.json {
+        let value = match reports.as_slice() {
+            [(_, one, _)] => one.clone(),
+            many => serde_json::Value::Object(
+                many.iter()
+                    .map(|(n, s, _)| (n.to_string(), s.clone()))
+                    .collect(),
+            ),
+        };
+        println!("{value:#}");
+    } else if !args.quiet {
+        for (name, _, report) in &reports {
+            print!("{}", table(name, report));
+        }
+        if args.compare {
+            print!("{}", comparison(&reports));
+        }
+    }
+    fell(&reports)
+}
+
+/// The configuration file (or the defaults) with the command line's
+/// cycles, gain scale and feedforward applied.
+fn config(args: &SimulateArgs) -> Result<SimConfig, Failure> {
+    let mut config = match &args.config {
+        Some(path) => SimConfig::load(path).map_err(|e| Failure::BadInput(e.into()))?,
+        None => SimConfig::default(),
+    };
+    if let Some(cycles) = args.cycles {
+        config.cycles = cycles;
+    }
+    if !(args.gain_scale.is_finite() && args.gain_scale >= 0.0) {
+        return Err(Failure::BadInput(anyhow!(
+            "--gain-scale {}: must be a finite number >= 0",
+            args.gain_scale
+        )));
+    }
+    config.scale_gains(args.gain_scale);
+    if args.no_feedforward {
+        config.feedforward = 0.0;
+    }
+    config.validate().map_err(|e| Failure::BadInput(e.into()))?;
+    Ok(config)
+}
+
+fn bad_trajectory(e: TrajectoryError, path: &Path) -> Failure {
+    match e {
+        TrajectoryError::Read { .. } => Failure::BadInput(anyhow!(
+            "{e} (plan one first: dircon plan --out {})",
+            path.parent().map_or(".".into(), |p| p.display().to_string())
+        )),
+        e => Failure::BadInput(e.into()),
+    }
+}
+
+/// A simulation that could not run: the inputs' fault, or ours.
+fn sim_failure(e: SimError, path: &Path) -> Failure {
+    let internal = matches!(
+        e,
+        SimError::Engine(_) | SimError::WrongSize { .. } | SimError::NonFinite { .. }
+    );
+    let e = anyhow!("simulating {}: {e}", path.display());
+    if internal {
+        Failure::Internal(e)
+    } else {
+        Failure::BadInput(e)
+    }
+}
+
+/// The report as JSON, with what was simulated and how.
+fn summary_json(
+    report: &Report,
+    trajectory: &Path,
+    config: &SimConfig,
+    args: &SimulateArgs,
+) -> Result<serde_json::Value, Failure> {
+    let mut value = serde_json::to_value(report).map_err(|e| Failure::Internal(e.into()))?;
+    if let Some(map) = value.as_object_mut() {
+        map.insert("trajectory".into(), trajectory.display().to_string().into());
+        map.insert("gain_scale".into(), args.gain_scale.into());
+        map.insert("feedforward".into(), config.feedforward.into());
+        map.insert("friction".into(), config.friction.into());
+    }
+    Ok(value)
+}
+
+fn write_summary(dir: &Path, summary: &serde_json::Value) -> Result<(), Failure> {
+    let path = dir.join("summary.json");
+    std::fs::create_dir_all(dir)
+        .and_then(|()| std::fs::write(&path, format!("{summary:#}\n")))
+        .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or("-".into(), |v| format!("{v:.4}"))
+}
+
+/// One run's report, and its step lengths cycle by cycle.
+fn table(name: &str, report: &Report) -> String {
+    let mut s = String::new();
+    if !name.is_empty() {
+        let _ = writeln!(s, "== {name} gait ==");
+    }
+    let _ = write!(s, "{report}");
+    let _ = writeln!(s, "step lengths per cycle (m):\n  cycle   left      right");
+    for c in &report.step_lengths_per_cycle {
+        let _ = writeln!(s, "  {:>5}   {:<8}  {:<8}", c.cycle, opt(c.left), opt(c.right));
+    }
+    s
+}
+
+/// Section 5.4 from simulation, the paper's figures beside.
+fn comparison(reports: &[(&str, serde_json::Value, Report)]) -> String {
+    let mut s = String::from("\n== comparison (paper section 5.4) ==\n");
+    let _ = writeln!(
+        s,
+        "{:<11} {:>9} {:>9} {:>9} {:>11} {:>8} {:>7} {:>11} {:>9}",
+        "gait", "step L m", "step R m", "asym %", "peak N m", "SR", "fell", "paper SR", "paper Nm"
+    );
+    for ((name, _, r), (_, sr, peak)) in reports.iter().zip(PAPER) {
+        let _ = writeln!(
+            s,
+            "{:<11} {:>9} {:>9} {:>9} {:>11.3} {:>8} {:>7} {:>11.3} {:>9.1}",
+            name,
+            opt(r.step_length_m.left),
+            opt(r.step_length_m.right),
+            r.step_length_asymmetry
+                .map_or("-".into(), |a| format!("{:.1}", 100.0 * a)),
+            r.peak_torque_nm.overall,
+            r.specific_resistance.map_or("-".into(), |x| format!("{x:.3}")),
+            if r.fell { "yes" } else { "no" },
+            sr,
+            peak
+        );
+    }
+    s
+}
+
+/// Exit 3 when a robot fell, saying which gait, when and why.
+fn fell(reports: &[(&str, serde_json::Value, Report)]) -> Result<(), Failure> {
+    let falls: Vec<String> = reports
+        .iter()
+        .filter_map(|(name, _, r)| {
+            let f = r.fall.as_ref()?;
+            let gait = if name.is_empty() { "the" } else { name };
+            Some(format!(
+                "{gait} gait fell at t = {:.3} s (cycle {} of {}): {}",
+                f.time_s,
+                (f.time_s / r.cycle_time_s) as usize + 1,
+                r.cycles,
+                f.description
+            ))
+        })
+        .collect();
+    if falls.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure::NotConverged(anyhow!(
+            "the robot fell: {}",
+            falls.join("; ")
+        )))
+    }
 }

@@ -68,6 +68,7 @@ impl Summary {
         solve_seconds: f64,
     ) -> Self {
         let sol = &result.solution;
+        let timings = result.timings();
         let families = verify::violations_by_family(nlp, &sol.z);
         let max_violation = families.values().copied().fold(0.0, f64::max);
         let violated_families = verify::violated(&families, FEASIBILITY_TOL);
@@ -107,10 +108,10 @@ impl Summary {
             stride_m: c.stride_m,
             constraint_violation: families,
             violated_families,
-            seconds_functions: sol.timings.function_evaluation,
-            seconds_qp_build: sol.timings.qp_build,
-            seconds_clarabel: sol.timings.qp_solve,
-            seconds_faer: sol.timings.linear_algebra,
+            seconds_functions: timings.function_evaluation,
+            seconds_qp_build: timings.qp_build,
+            seconds_clarabel: timings.qp_solve,
+            seconds_faer: timings.linear_algebra,
         }
     }
 }

@@ -2,6 +2,7 @@
 //! their Jacobian and the Hessian of the Lagrangian, block by block.
 
 use super::blocks::Block;
+use super::point::PointEval;
 use super::problem::{Dircon, HESSIAN_CHUNK, HessianDual};
 use crate::sqp::Nlp;
 use nalgebra::{DMatrix, SVector};
@@ -61,8 +62,15 @@ impl Dircon {
         }
     }
 
-    /// Block `b`'s Hessian `sum_r mu_r d2 r / dz2` (dense, local order).
-    pub(crate) fn block_hessian(&mut self, b: usize, ev: &BlockEval, mu: &[f64]) -> DMatrix<f64> {
+    /// Block `b`'s Hessian `sum_r mu_r d2 r / dz2` (dense, local order),
+    /// in the dual-number workspace `ev_dual` (one per thread).
+    pub(crate) fn block_hessian(
+        &self,
+        ev_dual: &mut PointEval<HessianDual>,
+        b: usize,
+        ev: &BlockEval,
+        mu: &[f64],
+    ) -> DMatrix<f64> {
         let block = &self.blocks[b];
         let d = block.dims;
         let ny = d.len();
@@ -84,7 +92,7 @@ impl Dircon {
                 *yi = HessianDual::new(ev.y[i], eps);
             }
             if block
-                .rows_at(&mut self.ev_dual, &y, &mut r, &mut jr)
+                .rows_at(ev_dual, &y, &mut r, &mut jr)
                 .is_err()
             {
                 hy.fill(f64::NAN);
@@ -145,7 +153,7 @@ impl Dircon {
 }
 
 /// Which curvature of the constraints the Hessian of the Lagrangian holds.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Curvature {
     /// The exact second derivatives of every block.
     Exact,
@@ -155,14 +163,20 @@ pub enum Curvature {
     /// large shift. The exact Hessian of the gait is so indefinite far from
     /// a solution that the solver's convexification shifted it by 1e3 to
     /// 4e7 and the QP steps vanished (measured).
-    #[default]
     BlockProjected,
     /// The objective's Hessian only (Gauss-Newton-like).
     ObjectiveOnly,
     /// Projected while some block's residual exceeds the threshold, exact
     /// once every block nearly holds (where the exact Hessian gives fast
-    /// local convergence and projection only linear).
+    /// local convergence and projection only linear: on the gait, 117
+    /// iterations projected against about 55 adaptive).
     Adaptive { threshold: f64 },
+}
+
+impl Default for Curvature {
+    fn default() -> Self {
+        Curvature::Adaptive { threshold: 1e-3 }
+    }
 }
 
 /// [`Dircon`] with its evaluation caches, as the solver sees it.
@@ -171,16 +185,31 @@ pub struct DirconNlp {
     pub curvature: Curvature,
     evals: Vec<BlockEval>,
     cached_z: Option<Vec<f64>>,
+    /// One dual-number workspace per Hessian thread.
+    dual_workspaces: Vec<PointEval<HessianDual>>,
+}
+
+/// Threads of the Hessian evaluation: the blocks' Hessians are independent
+/// and were three quarters of an iteration's time on the gait.
+fn hessian_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(4))
 }
 
 impl DirconNlp {
     pub fn new(problem: Dircon) -> Self {
         let evals = problem.new_block_evals();
+        let dual_workspaces = (0..hessian_threads())
+            .map(|_| {
+                PointEval::new(&problem.model, &problem.point_frames)
+                    .expect("the problem's frames were checked when it was built")
+            })
+            .collect();
         Self {
             problem,
             curvature: Curvature::default(),
             evals,
             cached_z: None,
+            dual_workspaces,
         }
     }
 
@@ -301,8 +330,6 @@ impl Nlp for DirconNlp {
         self.problem
             .objective
             .hessian_values(z, obj_factor, &mut values[..no]);
-        let mut k = no;
-        let mut row = 0;
         let project = match self.curvature {
             Curvature::BlockProjected => true,
             Curvature::Adaptive { threshold } => {
@@ -312,17 +339,51 @@ impl Nlp for DirconNlp {
                         .any(|(&r, (&lo, &hi))| lo - r > threshold || r - hi > threshold)
                 })
             }
-            _ => false,
+            Curvature::Exact => false,
+            Curvature::ObjectiveOnly => {
+                values[no..].fill(0.0);
+                return;
+            }
         };
-        for b in 0..self.evals.len() {
-            let nr = self.evals[b].r.len();
-            let mu = &lambda[row..row + nr];
-            let h = if mu.iter().all(|m| *m == 0.0) || self.curvature == Curvature::ObjectiveOnly {
-                None
-            } else {
-                let h = self.problem.block_hessian(b, &self.evals[b], mu);
-                Some(if project { project_psd(h) } else { h })
-            };
+        // Each block's multipliers: its rows' slice of `lambda`.
+        let mut rows = Vec::with_capacity(self.evals.len());
+        let mut row = 0;
+        for ev in &self.evals {
+            rows.push(row..row + ev.r.len());
+            row += ev.r.len();
+        }
+        let nb = self.evals.len();
+        let chunk = nb.div_ceil(self.dual_workspaces.len()).max(1);
+        let (problem, evals) = (&self.problem, &self.evals);
+        let hessians: Vec<Option<DMatrix<f64>>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = self
+                .dual_workspaces
+                .iter_mut()
+                .enumerate()
+                .map(|(t, ws)| {
+                    let range = (t * chunk).min(nb)..((t + 1) * chunk).min(nb);
+                    let rows = &rows;
+                    scope.spawn(move || {
+                        range
+                            .map(|b| {
+                                let mu = &lambda[rows[b].clone()];
+                                if mu.iter().all(|m| *m == 0.0) {
+                                    return None;
+                                }
+                                let h = problem.block_hessian(ws, b, &evals[b], mu);
+                                Some(if project { project_psd(h) } else { h })
+                            })
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .flat_map(|h| h.join().expect("a Hessian thread panicked"))
+                .collect()
+        });
+        let mut k = no;
+        for (b, h) in hessians.iter().enumerate() {
             let n = self.problem.blocks[b].vars.len();
             for i in 0..n {
                 for j in i..n {
@@ -330,7 +391,6 @@ impl Nlp for DirconNlp {
                     k += 1;
                 }
             }
-            row += nr;
         }
     }
 

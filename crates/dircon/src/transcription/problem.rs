@@ -37,7 +37,6 @@ pub struct Dircon {
     /// Velocity index of each actuated joint, in input order.
     pub actuated_v: Vec<usize>,
     pub(crate) ev: PointEval<f64>,
-    pub(crate) ev_dual: PointEval<HessianDual>,
 }
 
 fn check_bounds(what: &'static str, name: &str, lower: f64, upper: f64) -> Result<(), E> {
@@ -148,7 +147,6 @@ impl Dircon {
         let layout = Layout::new(&spec, nv, slots);
         let mut this = Self {
             ev: PointEval::new(model, &point_frames)?,
-            ev_dual: PointEval::new(model, &point_frames)?,
             model: model.clone(),
             lower: vec![f64::NEG_INFINITY; layout.n],
             upper: vec![f64::INFINITY; layout.n],

@@ -1,81 +1,127 @@
-//! Solving a transcribed problem, with time-step continuation.
+//! Solving a transcribed problem: optional time-step continuation, and the
+//! curvature stages of [`Curvature::Adaptive`].
 //!
-//! The time steps enter the collocation nonlinearly, and from a poor
-//! initial guess a first SQP step that moves them together with everything
-//! else lands where the QPs are badly conditioned (measured on the hopper
-//! test: QP failure after two iterations). Solving first with every time
-//! step pinned at its initial value, then again with the steps free from
-//! that solution (same solver, multipliers warm-started), converges: the
-//! first problem is close to a fixed-grid collocation, the second starts
-//! near its answer.
+//! Time-step continuation: the time steps enter the collocation
+//! nonlinearly, and from a poor initial guess a first SQP step that moves
+//! them together with everything else lands where the QPs are badly
+//! conditioned (measured on the hopper test: QP failure after two
+//! iterations). Solving first with every time step pinned at its initial
+//! value, then again with the steps free from that solution (same solver,
+//! multipliers warm-started), converges: the first problem is close to a
+//! fixed-grid collocation, the second starts near its answer.
+//!
+//! Curvature stages: with the adaptive curvature the solver switches to
+//! the exact Hessian once the constraints nearly hold and converges
+//! quickly, but near the solution its line search can stall at the noise
+//! level of the violation with the complementarity just above tolerance
+//! (measured on the gait: 1.2e-6 after 55 iterations). A polishing stage
+//! with the projected curvature from that point, multipliers warm-started,
+//! then ends it in a few iterations.
 
-use super::nlp::DirconNlp;
-use crate::sqp::{SqpError, SqpSettings, SqpSolution, SqpSolver, WarmStart};
+use super::nlp::{Curvature, DirconNlp};
+use crate::sqp::{SqpError, SqpSettings, SqpSolution, SqpSolver, Timings, WarmStart};
 
 /// What [`solve`] did.
 #[derive(Debug)]
 pub struct DirconSolve {
+    /// The last stage's solution: the answer.
     pub solution: SqpSolution,
-    /// The pinned-time-step stage's solution, when there was one.
-    pub pinned: Option<SqpSolution>,
+    /// The stages before it, in order (pinned time steps, adaptive
+    /// curvature).
+    pub earlier: Vec<SqpSolution>,
 }
 
 impl DirconSolve {
-    /// SQP iterations of both stages.
+    /// SQP iterations of all stages.
     pub fn iterations(&self) -> usize {
-        self.solution.iterations + self.pinned.as_ref().map_or(0, |p| p.iterations)
+        self.stages().map(|s| s.iterations).sum()
+    }
+
+    /// Time of all stages.
+    pub fn timings(&self) -> Timings {
+        let mut t = Timings::default();
+        for s in self.stages() {
+            t.total += s.timings.total;
+            t.function_evaluation += s.timings.function_evaluation;
+            t.qp_build += s.timings.qp_build;
+            t.qp_solve += s.timings.qp_solve;
+            t.linear_algebra += s.timings.linear_algebra;
+        }
+        t
+    }
+
+    fn stages(&self) -> impl Iterator<Item = &SqpSolution> {
+        self.earlier.iter().chain(std::iter::once(&self.solution))
+    }
+}
+
+fn warm(s: &SqpSolution) -> WarmStart<'_> {
+    WarmStart {
+        constraint_multipliers: &s.constraint_multipliers,
+        bound_multipliers: &s.bound_multipliers,
+        scaling: None,
     }
 }
 
 /// Solves from `z0`; with `time_continuation`, in two stages as the module
-/// explains (skipped when no time step is free).
+/// explains (skipped when no time step is free); then, if the adaptive
+/// curvature did not converge, a projected polishing stage.
 pub fn solve(
     nlp: &mut DirconNlp,
     z0: &[f64],
     settings: SqpSettings,
     time_continuation: bool,
 ) -> Result<DirconSolve, SqpError> {
+    let mut earlier = Vec::new();
     let hs = nlp.problem.layout.h.clone();
     let free = hs
         .iter()
         .any(|&h| nlp.problem.lower[h] < nlp.problem.upper[h]);
-    if !(time_continuation && free) {
-        let solution = SqpSolver::new(nlp, settings)?.solve(nlp, z0, None)?;
-        return Ok(DirconSolve {
-            solution,
-            pinned: None,
-        });
+    let mut start = z0.to_vec();
+    let mut warm_from: Option<SqpSolution> = None;
+    if time_continuation && free {
+        let saved: Vec<(f64, f64)> = hs
+            .iter()
+            .map(|&h| (nlp.problem.lower[h], nlp.problem.upper[h]))
+            .collect();
+        for &h in &hs {
+            let v = z0[h].clamp(nlp.problem.lower[h], nlp.problem.upper[h]);
+            nlp.problem.lower[h] = v;
+            nlp.problem.upper[h] = v;
+        }
+        // Pinned bounds change the QP's structure (equalities instead of
+        // ranges), so each stage has its own solver.
+        let pinned =
+            SqpSolver::new(nlp, settings.clone()).and_then(|mut s| s.solve(nlp, z0, None));
+        for (&h, &(lo, hi)) in hs.iter().zip(&saved) {
+            nlp.problem.lower[h] = lo;
+            nlp.problem.upper[h] = hi;
+        }
+        let pinned = pinned?;
+        if pinned.status.is_converged() {
+            start = pinned.z.clone();
+            warm_from = Some(pinned);
+        } else {
+            earlier.push(pinned);
+        }
     }
-    let saved: Vec<(f64, f64)> = hs
-        .iter()
-        .map(|&h| (nlp.problem.lower[h], nlp.problem.upper[h]))
-        .collect();
-    for &h in &hs {
-        let v = z0[h].clamp(nlp.problem.lower[h], nlp.problem.upper[h]);
-        nlp.problem.lower[h] = v;
-        nlp.problem.upper[h] = v;
+    let mut solver = SqpSolver::new(nlp, settings)?;
+    let solution = solver.solve(nlp, &start, warm_from.as_ref().map(warm))?;
+    earlier.extend(warm_from);
+    if solution.status.is_converged() || !matches!(nlp.curvature, Curvature::Adaptive { .. }) {
+        return Ok(DirconSolve { solution, earlier });
     }
-    // Pinned bounds change the QP's structure (equalities instead of
-    // ranges), so each stage has its own solver.
-    let pinned = SqpSolver::new(nlp, settings.clone()).and_then(|mut s| s.solve(nlp, z0, None));
-    for (&h, &(lo, hi)) in hs.iter().zip(&saved) {
-        nlp.problem.lower[h] = lo;
-        nlp.problem.upper[h] = hi;
-    }
-    let pinned = pinned?;
-    let start = if pinned.status.is_converged() {
-        pinned.z.clone()
+    let adaptive = nlp.curvature;
+    nlp.curvature = Curvature::BlockProjected;
+    let polished = solver.solve(nlp, &solution.z, Some(warm(&solution)));
+    nlp.curvature = adaptive;
+    let polished = polished?;
+    // A polish that does not converge either leaves the adaptive answer.
+    let (solution, other) = if polished.status.is_converged() {
+        (polished, solution)
     } else {
-        z0.to_vec()
+        (solution, polished)
     };
-    let warm = pinned.status.is_converged().then(|| WarmStart {
-        constraint_multipliers: &pinned.constraint_multipliers,
-        bound_multipliers: &pinned.bound_multipliers,
-        scaling: None,
-    });
-    let solution = SqpSolver::new(nlp, settings)?.solve(nlp, &start, warm)?;
-    Ok(DirconSolve {
-        solution,
-        pinned: Some(pinned),
-    })
+    earlier.push(other);
+    Ok(DirconSolve { solution, earlier })
 }

@@ -5,7 +5,9 @@
 //!   `s_d = max(s_max, mean |multiplier|) / s_max` (`s_max = 100`) keeps
 //!   large multipliers from making stationarity unreachable in absolute
 //!   terms; a multiplier of the wrong sign for its bound counts here too;
-//! - complementarity `max |multiplier * gap to its bound|`, scaled alike.
+//! - complementarity `max |multiplier * gap to its bound|` over the gaps on
+//!   the feasible side (a bound's violation is primal infeasibility and
+//!   counted there, not twice), scaled alike.
 
 use super::super::problem::BoundKind;
 use super::super::structure::ProblemStructure;
@@ -100,14 +102,14 @@ fn side_measures(
         BoundKind::Equal => {}
         _ if mult > 0.0 => {
             if kind.has_upper() {
-                *compl = compl.max((mult * gap_up).abs());
+                *compl = compl.max((mult * gap_up.max(0.0)).abs());
             } else {
                 *sign_violation = sign_violation.max(mult);
             }
         }
         _ if mult < 0.0 => {
             if kind.has_lower() {
-                *compl = compl.max((mult * gap_lo).abs());
+                *compl = compl.max((mult * gap_lo.max(0.0)).abs());
             } else {
                 *sign_violation = sign_violation.max(-mult);
             }
