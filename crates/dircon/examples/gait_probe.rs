@@ -53,7 +53,11 @@ fn main() {
             for _ in 0..5 {
                 nlp.hessian_values(&z, 1.0, &mu, &mut hv);
             }
-            println!("{curv:?}: c+J {:.1} ms, H {:.1} ms", 1e3 * tj, 1e3 * t.elapsed().as_secs_f64() / 5.0);
+            println!(
+                "{curv:?}: c+J {:.1} ms, H {:.1} ms",
+                1e3 * tj,
+                1e3 * t.elapsed().as_secs_f64() / 5.0
+            );
         }
         return;
     }

@@ -210,8 +210,17 @@ impl Block {
                 value: y[d.g() + k],
             })
             .collect();
-        let gravity = !matches!(self.kind, BlockKind::Impact);
-        ev.eval(q, v, a, &forces, &gammas, gravity)?;
+        match self.kind {
+            BlockKind::Contact => {
+                let points: Vec<usize> = self.contact_rows.iter().map(|c| c.0).collect();
+                ev.eval_points(q, v, a, &points, true)?;
+            }
+            BlockKind::FrameBound { point, .. } => ev.eval_points(q, v, a, &[point], false)?,
+            _ => {
+                let gravity = !matches!(self.kind, BlockKind::Impact);
+                ev.eval(q, v, a, &forces, &gammas, gravity)?;
+            }
+        }
         jr.fill(T::zero());
         let one = T::one();
         let dyn_rows = |r: &mut [T], jr: &mut DMatrix<T>, off: usize, ev: &PointEval<T>| {

@@ -3,7 +3,7 @@
 //! seeded random perturbation of a guess (the paper started from
 //! normalised random trajectories).
 
-use super::point::PointEval;
+use super::point::{PointEval, PointForce};
 use super::problem::Dircon;
 use nalgebra::DMatrix;
 use rand::rngs::StdRng;
@@ -113,7 +113,17 @@ impl Dircon {
                     &z[kv.v..kv.v + nv],
                     &z[kv.a..kv.a + nv],
                 );
-                if ev.eval(q, v, a, &[], &[], true).is_err() {
+                // Zero forces at the slots' points: the dynamics without
+                // contact, and the points' Jacobians.
+                let at_points: Vec<PointForce<f64>> = slots
+                    .iter()
+                    .map(|s| PointForce {
+                        point: s.point_slot,
+                        axis: s.axis.index(),
+                        value: 0.0,
+                    })
+                    .collect();
+                if ev.eval(q, v, a, &at_points, &[], true).is_err() {
                     continue; // a non-finite guess: leave it to the solver's checks
                 }
                 let mut basis = DMatrix::zeros(nv, cols);

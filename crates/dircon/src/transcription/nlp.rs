@@ -91,10 +91,7 @@ impl Dircon {
                 };
                 *yi = HessianDual::new(ev.y[i], eps);
             }
-            if block
-                .rows_at(ev_dual, &y, &mut r, &mut jr)
-                .is_err()
-            {
+            if block.rows_at(ev_dual, &y, &mut r, &mut jr).is_err() {
                 hy.fill(f64::NAN);
                 break;
             }

@@ -7,7 +7,10 @@
 //! those Jacobians: the Hessians of the constraints, exactly.
 
 use dynamics::spatial::Scalar;
-use dynamics::{Data, Model, PointKinematics, point_kinematics, rnea_derivatives};
+use dynamics::{
+    Data, Model, PointKinematics, forward_kinematics, point_jacobian, point_kinematics,
+    rnea_derivatives,
+};
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// A force component applied at a registered point along a world axis.
@@ -61,8 +64,33 @@ impl<T: Scalar> PointEval<T> {
         })
     }
 
-    /// Evaluates at `(q, v, a)` with `forces` (entering the dynamics as
-    /// `- J^T f`) and velocity corrections `gamma` (as `J^T gamma`).
+    /// The kinematics of the listed points only, at `(q, v, a)`: with
+    /// `second_order` their velocity, acceleration and derivatives (contact
+    /// rows), otherwise their position and Jacobian (frame bounds). No
+    /// dynamics: a fraction of the cost of [`PointEval::eval`].
+    pub fn eval_points(
+        &mut self,
+        q: &[T],
+        v: &[T],
+        a: &[T],
+        points: &[usize],
+        second_order: bool,
+    ) -> dynamics::Result<()> {
+        forward_kinematics(&self.model, &mut self.data, q)?;
+        for &p in points {
+            let pk = &mut self.points[p];
+            if second_order {
+                point_kinematics(&self.model, &self.data, pk, v, a)?;
+            } else {
+                point_jacobian(&self.model, &self.data, pk)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Evaluates the dynamics at `(q, v, a)` with `forces` (entering as
+    /// `- J^T f`) and velocity corrections `gamma` (as `J^T gamma`); the
+    /// points they act at get their position and Jacobian.
     pub fn eval(
         &mut self,
         q: &[T],
@@ -78,8 +106,8 @@ impl<T: Scalar> PointEval<T> {
             &self.model_no_gravity
         };
         rnea_derivatives(model, &mut self.data, q, v, a, None)?;
-        for pk in self.points.iter_mut() {
-            point_kinematics(model, &self.data, pk, v, a)?;
+        for p in forces.iter().chain(gamma).map(|f| f.point) {
+            point_jacobian(model, &self.data, &mut self.points[p])?;
         }
         self.dynamics.copy_from(&self.data.tau);
         self.d_dynamics_dq.copy_from(&self.data.dtau_dq);

@@ -91,8 +91,7 @@ pub fn solve(
         }
         // Pinned bounds change the QP's structure (equalities instead of
         // ranges), so each stage has its own solver.
-        let pinned =
-            SqpSolver::new(nlp, settings.clone()).and_then(|mut s| s.solve(nlp, z0, None));
+        let pinned = SqpSolver::new(nlp, settings.clone()).and_then(|mut s| s.solve(nlp, z0, None));
         for (&h, &(lo, hi)) in hs.iter().zip(&saved) {
             nlp.problem.lower[h] = lo;
             nlp.problem.upper[h] = hi;

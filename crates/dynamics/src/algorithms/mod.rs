@@ -20,6 +20,6 @@ pub use frames::{
     FrameKinematics, frame_jacobian, frame_kinematics, frame_placement, update_frame_placements,
 };
 pub use kinematics::{forward_kinematics, forward_kinematics_va};
-pub use point_kinematics::{PointKinematics, point_kinematics};
+pub use point_kinematics::{PointKinematics, point_jacobian, point_kinematics};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_forces};
 pub use rnea_derivatives::rnea_derivatives;

@@ -115,18 +115,17 @@ impl<T: Scalar> PointKinematics<T> {
     }
 }
 
-/// Updates `pk` at velocity `v` and acceleration `a`; the joint placements
-/// in `data` must be those of the current `q` (after any kinematics or
-/// dynamics algorithm).
-pub fn point_kinematics<T: Scalar>(
+/// Updates the first-order part of `pk`: its position, Jacobian and the
+/// products `T` that [`PointKinematics::add_jt_force_derivative`] needs
+/// (O(chain^2)); the joint placements in `data` must be those of the
+/// current `q`. What the dynamics rows need; the velocity, acceleration
+/// and their derivatives ([`point_kinematics`], O(chain^3)) only the
+/// contact rows.
+pub fn point_jacobian<T: Scalar>(
     model: &Model<T>,
     data: &Data<T>,
     pk: &mut PointKinematics<T>,
-    v: &[T],
-    a: &[T],
 ) -> Result<()> {
-    model.check_len("v", v, model.nv)?;
-    model.check_len("a", a, model.nv)?;
     let p = super::frame_placement(model, data, pk.frame)?.translation;
     let l = pk.chain.len();
     for c in 0..l {
@@ -142,9 +141,32 @@ pub fn point_kinematics<T: Scalar>(
             pk.t[j * l + k] = pk.ang[lo].cross(&pk.lin[hi]);
         }
     }
+    pk.position = p;
+    pk.jacobian.fill(T::zero());
+    for m in 0..l {
+        for r in 0..3 {
+            pk.jacobian[(r, pk.chain[m])] = pk.lin[m][r];
+        }
+    }
+    Ok(())
+}
+
+/// Updates `pk` at velocity `v` and acceleration `a`; the joint placements
+/// in `data` must be those of the current `q` (after any kinematics or
+/// dynamics algorithm).
+pub fn point_kinematics<T: Scalar>(
+    model: &Model<T>,
+    data: &Data<T>,
+    pk: &mut PointKinematics<T>,
+    v: &[T],
+    a: &[T],
+) -> Result<()> {
+    model.check_len("v", v, model.nv)?;
+    model.check_len("a", a, model.nv)?;
+    point_jacobian(model, data, pk)?;
+    let l = pk.chain.len();
     let vc = |c: usize| v[pk.chain[c]];
     let ac = |c: usize| a[pk.chain[c]];
-    pk.position = p;
     pk.velocity = Vector3::zeros();
     pk.acceleration = Vector3::zeros();
     for c in 0..l {
@@ -154,12 +176,7 @@ pub fn point_kinematics<T: Scalar>(
             pk.acceleration += pk.tt(c, d) * (vc(c) * vc(d));
         }
     }
-    for m in [
-        &mut pk.jacobian,
-        &mut pk.dvel_dq,
-        &mut pk.dacc_dq,
-        &mut pk.dacc_dv,
-    ] {
+    for m in [&mut pk.dvel_dq, &mut pk.dacc_dq, &mut pk.dacc_dv] {
         m.fill(T::zero());
     }
     let two: T = crate::spatial::cst(2.0);
@@ -182,7 +199,6 @@ pub fn point_kinematics<T: Scalar>(
             }
         }
         for r in 0..3 {
-            pk.jacobian[(r, col)] = pk.lin[m][r];
             pk.dvel_dq[(r, col)] = dv_q[r];
             pk.dacc_dv[(r, col)] = da_v[r];
             pk.dacc_dq[(r, col)] = da_q[r];

@@ -51,6 +51,32 @@ fn b_matrix<T: Scalar>(v: &Motion<T>, i: &Matrix6<T>, h: &Force<T>) -> Matrix6<T
     out
 }
 
+/// `m x` and `m^T x` written out: nalgebra's generic matrix-vector product
+/// goes through column updates that, for dual numbers (the Hessians of the
+/// planner differentiate this pass once more), were a quarter of the
+/// planner's Hessian time (measured with perf).
+#[inline]
+fn mul6<T: Scalar>(m: &Matrix6<T>, x: &Vector6<T>) -> Vector6<T> {
+    Vector6::from_fn(|r, _| {
+        let mut acc = m[(r, 0)] * x[0];
+        for c in 1..6 {
+            acc += m[(r, c)] * x[c];
+        }
+        acc
+    })
+}
+
+#[inline]
+fn mul6t<T: Scalar>(m: &Matrix6<T>, x: &Vector6<T>) -> Vector6<T> {
+    Vector6::from_fn(|c, _| {
+        let mut acc = m[(0, c)] * x[0];
+        for r in 1..6 {
+            acc += m[(r, c)] * x[r];
+        }
+        acc
+    })
+}
+
 /// The derivatives of `tau = RNEA(q, v, a, fext)` into `data.dtau_dq`
 /// (tangent space), `data.dtau_dv` and `data.dtau_da` (= M); `fext[i]` is
 /// a force on body `i` fixed in joint `i`'s frame.
@@ -113,8 +139,8 @@ pub fn rnea_derivatives<T: Scalar>(
         for c in 0..j.kind.nv() {
             let col = j.idx_v + c;
             let s = d.s[col].to_vector();
-            d.ys[col] = d.y[i] * s;
-            d.bts[col] = d.b[i].transpose() * s;
+            d.ys[col] = mul6(&d.y[i], &s);
+            d.bts[col] = mul6t(&d.b[i], &s);
         }
     }
     data.tau_from_derivatives(model);
@@ -150,8 +176,9 @@ pub fn rnea_derivatives<T: Scalar>(
                 }
             }
             // Strict ancestors of k's joint.
-            let phi = sk.cross_force(&d.f[jk]).to_vector() + d.y[jk] * g - d.b[jk] * uv;
-            let psi = d.b[jk] * skv - d.y[jk] * uu;
+            let phi =
+                sk.cross_force(&d.f[jk]).to_vector() + mul6(&d.y[jk], &g) - mul6(&d.b[jk], &uv);
+            let psi = mul6(&d.b[jk], &skv) - mul6(&d.y[jk], &uu);
             let ysk = d.ys[k];
             for ci in 0..joint_k.kind.nv() {
                 let col = joint_k.idx_v + ci;
