@@ -30,6 +30,43 @@ fn main() {
         },
         _ => Curvature::BlockProjected,
     };
+    if std::env::var("PROBE_SPARSE").is_ok() {
+        use dircon::sqp::Nlp;
+        let m = nlp.num_constraints();
+        let st = nlp.jacobian_structure();
+        let mut jv = vec![0.0; st.len()];
+        nlp.jacobian_values(&z0, &mut jv);
+        let mut dense = vec![vec![0.0; m]; z0.len()];
+        for (&(r, c), &v) in st.iter().zip(&jv) {
+            dense[c][r] += v;
+        }
+        let (mut cp, mut cm) = (vec![0.0; m], vec![0.0; m]);
+        let mut worst = (0.0, 0, 0);
+        for j in 0..z0.len() {
+            let mut z = z0.clone();
+            let e = 1e-6 * (1.0 + z0[j].abs());
+            z[j] = z0[j] + e;
+            nlp.constraints(&z, &mut cp);
+            z[j] = z0[j] - e;
+            nlp.constraints(&z, &mut cm);
+            for r in 0..m {
+                let fd = (cp[r] - cm[r]) / (2.0 * e);
+                let err = (fd - dense[j][r]).abs() / (1.0 + fd.abs());
+                if err > worst.0 {
+                    worst = (err, r, j);
+                }
+            }
+        }
+        println!(
+            "worst Jacobian error {:.3e} at row {} ({:?}) column {} ({})",
+            worst.0,
+            worst.1,
+            nlp.constraint_name(worst.1),
+            worst.2,
+            nlp.problem.variable_name(worst.2)
+        );
+        return;
+    }
     if std::env::var("PROBE_TIME").is_ok() {
         use dircon::sqp::Nlp;
         let m = nlp.num_constraints();

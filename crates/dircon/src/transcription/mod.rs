@@ -15,6 +15,7 @@ mod point;
 mod problem;
 pub mod solution;
 mod solve;
+mod sparsity;
 pub mod spec;
 
 pub use diagnostics::RankReport;

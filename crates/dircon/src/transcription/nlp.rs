@@ -4,6 +4,7 @@
 use super::blocks::Block;
 use super::point::PointEval;
 use super::problem::{Dircon, HESSIAN_CHUNK, HessianDual};
+use super::sparsity::{BlockSparsity, detect};
 use crate::sqp::Nlp;
 use nalgebra::{DMatrix, SVector};
 use num_dual::Derivative;
@@ -184,6 +185,8 @@ pub struct DirconNlp {
     cached_z: Option<Vec<f64>>,
     /// One dual-number workspace per Hessian thread.
     dual_workspaces: Vec<PointEval<HessianDual>>,
+    /// Each block's true Jacobian entries.
+    sparsity: Vec<BlockSparsity>,
 }
 
 /// Threads of the Hessian evaluation: the blocks' Hessians are independent
@@ -193,20 +196,22 @@ fn hessian_threads() -> usize {
 }
 
 impl DirconNlp {
-    pub fn new(problem: Dircon) -> Self {
-        let evals = problem.new_block_evals();
+    pub fn new(mut problem: Dircon) -> Self {
+        let mut evals = problem.new_block_evals();
         let dual_workspaces = (0..hessian_threads())
             .map(|_| {
                 PointEval::new(&problem.model, &problem.point_frames)
                     .expect("the problem's frames were checked when it was built")
             })
             .collect();
+        let sparsity = detect(&mut problem, &mut evals);
         Self {
             problem,
             curvature: Curvature::default(),
             evals,
             cached_z: None,
             dual_workspaces,
+            sparsity,
         }
     }
 
@@ -252,11 +257,9 @@ impl Nlp for DirconNlp {
     fn jacobian_structure(&self) -> Vec<(usize, usize)> {
         let mut out = Vec::new();
         let mut row = 0;
-        for b in &self.problem.blocks {
-            for r in 0..b.rows() {
-                for &v in &b.vars {
-                    out.push((row + r, v));
-                }
+        for (b, sp) in self.problem.blocks.iter().zip(&self.sparsity) {
+            for &(r, c) in &sp.jacobian {
+                out.push((row + r, b.vars[c]));
             }
             row += b.rows();
         }
@@ -305,12 +308,10 @@ impl Nlp for DirconNlp {
     fn jacobian_values(&mut self, z: &[f64], values: &mut [f64]) {
         self.ensure(z);
         let mut k = 0;
-        for ev in &self.evals {
-            for r in 0..ev.jz.nrows() {
-                for c in 0..ev.jz.ncols() {
-                    values[k] = ev.jz[(r, c)];
-                    k += 1;
-                }
+        for (ev, sp) in self.evals.iter().zip(&self.sparsity) {
+            for &(r, c) in &sp.jacobian {
+                values[k] = ev.jz[(r, c)];
+                k += 1;
             }
         }
         for l in &self.problem.linear {
