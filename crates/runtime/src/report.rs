@@ -74,7 +74,7 @@ pub fn report(log: &LogContents) -> Report {
     let period_s = log.run_value::<f64>("period_s").unwrap_or(0.01);
     let mut periods: BTreeMap<u64, Period> = BTreeMap::new();
     let (mut latency, mut compute, mut overruns, mut skipped) = (vec![], vec![], 0, 0);
-    for m in log.topic(schema::TIMING) {
+    for m in log.topic(schema::TIMING.name) {
         let j = &m.json;
         let Some(k) = j["k"].as_u64() else { continue };
         periods.insert(
@@ -94,7 +94,7 @@ pub fn report(log: &LogContents) -> Report {
 
     // Planned positions per (k, joint), measured states per (k, joint).
     let mut planned: HashMap<(u64, String), f64> = HashMap::new();
-    for m in log.topic(schema::REFERENCE) {
+    for m in log.topic(schema::REFERENCE.name) {
         let Some(k) = m.json["k"].as_u64().filter(|&k| streaming(k)) else {
             continue;
         };
@@ -106,7 +106,7 @@ pub fn report(log: &LogContents) -> Report {
     }
     let mut measured: BTreeMap<(String, u64), (f64, f64, f64)> = BTreeMap::new();
     let mut replies = 0;
-    for m in log.topic(schema::FEEDBACK) {
+    for m in log.topic(schema::FEEDBACK.name) {
         replies += 1;
         let (j, s) = (&m.json, &m.json["joint_state"]);
         let (Some(k), Some(name)) = (j["k"].as_u64(), j["joint"].as_str()) else {
@@ -164,7 +164,7 @@ pub fn report(log: &LogContents) -> Report {
     let mut faults = Vec::new();
     let mut events = Vec::new();
     let mut outcome = None;
-    for m in log.topic(schema::EVENTS) {
+    for m in log.topic(schema::EVENTS.name) {
         let reason = m.json["reason"].as_str().unwrap_or("").to_string();
         match m.json["kind"].as_str() {
             Some("fault") => faults.push(reason.clone()),
@@ -180,7 +180,7 @@ pub fn report(log: &LogContents) -> Report {
     Report {
         outcome,
         damage: log.damage.clone(),
-        commands: log.topic(schema::COMMAND).count(),
+        commands: log.topic(schema::COMMAND.name).count(),
         replies,
         stream_periods: periods.values().filter(|p| p.phase == "stream").count(),
         cycles_streamed,

@@ -62,8 +62,8 @@ fn a_finished_log_reads_whole_with_every_topic_schema_and_metadata() {
         ("/reference", "foxglove.JointStates"),
         ("/joint_states", "foxglove.JointStates"),
         ("/timing", "runtime.Timing"),
-        ("/events", "runtime.Event"),
-        ("/robot_description", "runtime.RobotDescription"),
+        ("/events", "gaitlog.Event"),
+        ("/robot_description", "gaitlog.RobotDescription"),
     ] {
         assert_eq!(
             schemas.get(topic).map(String::as_str),
@@ -119,52 +119,15 @@ fn a_log_cut_anywhere_reads_up_to_the_cut_and_recovers() {
     }
 }
 
-/// Foxglove's own reader (PyPI `mcap`).  Skipped, saying so, where
-/// python3 or the package is missing, unless REQUIRE_PYTHON_MCAP=1.
+/// Foxglove's own reader (PyPI `mcap`), through gaitlog's check (skipped,
+/// saying so, where python3 or the package is missing, unless
+/// REQUIRE_PYTHON_MCAP=1).
 #[test]
 fn foxglove_python_reader_reads_the_log() {
-    let probe = Command::new("python3")
-        .args(["-c", "import mcap.reader"])
-        .output();
-    if !probe.as_ref().is_ok_and(|o| o.status.success()) {
-        let why = match probe {
-            Ok(o) => String::from_utf8_lossy(&o.stderr)
-                .lines()
-                .last()
-                .unwrap_or("")
-                .to_string(),
-            Err(e) => format!("python3: {e}"),
-        };
-        if std::env::var("REQUIRE_PYTHON_MCAP").is_ok_and(|v| v == "1") {
-            panic!("REQUIRE_PYTHON_MCAP=1 but the Python mcap reader is missing: {why}");
-        }
-        eprintln!("python mcap reader test NOT RUN: {why} (pip install mcap)");
-        return;
-    }
     let (log, _) = finished_log();
-    let script = r#"
-import json, sys
-from mcap.reader import make_reader
-with open(sys.argv[1], "rb") as f:
-    r = make_reader(f)
-    counts, schemas = {}, {}
-    for schema, channel, message in r.iter_messages():
-        counts[channel.topic] = counts.get(channel.topic, 0) + 1
-        schemas[channel.topic] = schema.name
-        json.loads(message.data)
-    meta = {m.name: dict(m.metadata) for m in r.iter_metadata()}
-print(json.dumps({"counts": counts, "schemas": schemas, "meta": meta}))
-"#;
-    let o = Command::new("python3")
-        .args(["-c", script, log.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "python: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let Some(v) = gaitlog::python::read_with_python(log).unwrap() else {
+        return;
+    };
     let l = read_log(log).unwrap();
     for topic in [
         "/command",

@@ -59,6 +59,12 @@ pub fn run(args: CompareArgs) -> Result<(), Failure> {
     write(&symmetric, &args.out)?;
     let baseline = args.inputs.plan(GaitKind::Baseline, args.json)?;
     write(&baseline, &args.out.join("baseline"))?;
+    let figures = dircon::plan::visuals::write_comparison(
+        &symmetric,
+        &baseline,
+        &args.out.join("plots").join("compare"),
+    )
+    .map_err(Failure::Internal)?;
     let (s, b) = (&symmetric.summary, &baseline.summary);
     let comparison = json!({ "symmetric": s, "baseline": b });
     let path = args.out.join("compare.json");
@@ -73,7 +79,7 @@ pub fn run(args: CompareArgs) -> Result<(), Failure> {
         for (label, value) in ROWS {
             println!("{label:<28} {:>14} {:>14}", value(s), value(b));
         }
-        println!("  wrote {}", path.display());
+        println!("  wrote {} and {} figures", path.display(), figures.len());
     }
     check_converged(&symmetric)?;
     check_converged(&baseline)

@@ -4,7 +4,7 @@ use super::Failure;
 use anyhow::anyhow;
 use clap::Args;
 use dircon::gait::{GaitConfig, GaitKind};
-use dircon::plan::{PlanError, PlanOptions, PlannedGait, output, plan};
+use dircon::plan::{PlanError, PlanOptions, PlannedGait, output, plan, visuals};
 use dircon::sqp::Verbosity;
 use std::path::{Path, PathBuf};
 
@@ -89,10 +89,13 @@ impl PlanInputs {
     }
 }
 
-/// Writes the plan's files into `dir`.
+/// Writes the plan's files into `dir`: the data, then the figures, the
+/// animation and the MCAP log.
 pub fn write(planned: &PlannedGait, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
-    output::write_all(planned, dir)
-        .map_err(|e| Failure::BadInput(anyhow!("cannot write into {}: {e}", dir.display())))
+    let mut files = output::write_all(planned, dir)
+        .map_err(|e| Failure::BadInput(anyhow!("cannot write into {}: {e}", dir.display())))?;
+    files.extend(visuals::write_visuals(planned, dir).map_err(Failure::Internal)?);
+    Ok(files)
 }
 
 /// Exit 3 when the plan did not converge, naming the violated families.
@@ -133,9 +136,7 @@ pub fn run(args: PlanArgs) -> Result<(), Failure> {
         println!("{text}");
     } else {
         print!("{}", planned.summary);
-        for f in files {
-            println!("  wrote {}", f.display());
-        }
+        println!("  wrote {} files into {}", files.len(), args.out.display());
     }
     check_converged(&planned)
 }

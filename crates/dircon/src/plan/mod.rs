@@ -7,6 +7,7 @@ pub mod metrics;
 pub mod output;
 pub mod summary;
 pub mod verify;
+pub mod visuals;
 
 use crate::gait::{GaitConfig, GaitKind, GaitProblem, planar_model};
 use crate::sqp::{SqpError, SqpSettings, Verbosity};

@@ -1,20 +1,17 @@
 //! Records as JSON messages.  Runs in the logger thread: allocation and
-//! formatting are free to happen here.
+//! formatting are free to happen here.  The shared topics' shapes come
+//! from `gaitlog::message`; the runtime's own topics are built here.
 
 use canbus::BusMap;
 use canbus::frame::hex;
 use canbus::protocol::decode_command;
+use gaitlog::message;
 use serde_json::{Value, json};
 
 use super::{
     CommandRecord, Event, EventRecord, FeedbackRecord, FrameKind, PeriodRecord, ReplyProblem,
 };
 use crate::sequence::{Notice, Setpoint};
-
-/// Foxglove's time: seconds and nanoseconds.
-pub fn timestamp(t_ns: u64) -> Value {
-    json!({"sec": t_ns / 1_000_000_000, "nsec": t_ns % 1_000_000_000})
-}
 
 fn setpoint(s: &Setpoint) -> Value {
     json!({"q": s.q, "v": s.v, "kp": s.kp, "kd": s.kd, "tau": s.tau})
@@ -95,23 +92,6 @@ pub fn timing(r: &PeriodRecord, period_ns: u64) -> Value {
     })
 }
 
-/// `foxglove.JointStates` from (name, q, v, tau) tuples, with extra
-/// top-level fields merged in.
-pub fn joint_states<'a>(
-    t_ns: u64,
-    joints: impl Iterator<Item = (&'a str, f32, f32, f32)>,
-    extra: Value,
-) -> Value {
-    let joints: Vec<Value> = joints
-        .map(|(name, q, v, tau)| json!({"name": name, "position": q, "velocity": v, "effort": tau}))
-        .collect();
-    let mut out = json!({"timestamp": timestamp(t_ns), "joints": joints});
-    if let (Some(o), Value::Object(e)) = (out.as_object_mut(), extra) {
-        o.extend(e);
-    }
-    out
-}
-
 /// An event as JSON; also its one-line text for the console.
 pub fn event(r: &EventRecord, map: &BusMap) -> (Value, String) {
     let name = |j: usize| map.joints.get(j).map(|c| c.name.clone());
@@ -183,16 +163,8 @@ pub fn event(r: &EventRecord, map: &BusMap) -> (Value, String) {
             }),
         ),
     };
-    let v = json!({
-        "k": r.k,
-        "t": r.t_ns as f64 * 1e-9,
-        "kind": kind,
-        "phase": phase,
-        "joint": joint,
-        "reason": reason,
-        "detail": detail,
-    });
-    (v, reason)
+    let extra = json!({"k": r.k, "phase": phase, "joint": joint});
+    (message::event(r.t_ns, kind, &reason, detail, extra), reason)
 }
 
 /// The event for a sequencer notice.

@@ -1,50 +1,29 @@
-//! The topics of a runtime log and the JSON schemas of their messages
-//! (CONVENTIONS.md, "MCAP topics").  `/joint_states` and `/reference` use
-//! Foxglove's own `foxglove.JointStates` schema name and shape, so that
-//! Foxglove plots them as joint states; the others are ours.
+//! The topics of a runtime log (CONVENTIONS.md, "MCAP topics").  The
+//! topics every log shares (`/joint_states`, `/reference`, `/events`,
+//! `/robot_description`) are defined once in `gaitlog`; the runtime's own
+//! (`/command`, `/feedback`, `/timing`) are defined here, the same way.
 
-pub const COMMAND: &str = "/command";
-pub const FEEDBACK: &str = "/feedback";
-pub const REFERENCE: &str = "/reference";
-pub const JOINT_STATES: &str = "/joint_states";
-pub const TIMING: &str = "/timing";
-pub const EVENTS: &str = "/events";
-pub const ROBOT_DESCRIPTION: &str = "/robot_description";
+use gaitlog::Topic;
+pub use gaitlog::topic::{EVENTS, JOINT_STATES, REFERENCE, ROBOT_DESCRIPTION};
 
 /// Metadata record names.
 pub const META_RUN: &str = "run";
 pub const META_RUN_END: &str = "run_end";
 
-/// (topic, schema name, JSON schema).
-pub fn topics() -> [(&'static str, &'static str, &'static str); 7] {
-    [
-        (COMMAND, "runtime.Command", COMMAND_SCHEMA),
-        (FEEDBACK, "runtime.Feedback", FEEDBACK_SCHEMA),
-        (REFERENCE, "foxglove.JointStates", JOINT_STATES_SCHEMA),
-        (JOINT_STATES, "foxglove.JointStates", JOINT_STATES_SCHEMA),
-        (TIMING, "runtime.Timing", TIMING_SCHEMA),
-        (EVENTS, "runtime.Event", EVENT_SCHEMA),
-        (ROBOT_DESCRIPTION, "runtime.RobotDescription", ROBOT_SCHEMA),
-    ]
-}
+pub const COMMAND: Topic = Topic::new("/command", "runtime.Command", COMMAND_SCHEMA);
+pub const FEEDBACK: Topic = Topic::new("/feedback", "runtime.Feedback", FEEDBACK_SCHEMA);
+pub const TIMING: Topic = Topic::new("/timing", "runtime.Timing", TIMING_SCHEMA);
 
-const JOINT_STATES_SCHEMA: &str = r#"{
-  "title": "foxglove.JointStates",
-  "description": "The state of a set of joints at a given time. /reference adds the period k, phase, stream sample and base_x of the plan.",
-  "type": "object",
-  "properties": {
-    "timestamp": {"type": "object", "title": "time",
-      "properties": {"sec": {"type": "integer", "minimum": 0}, "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999}}},
-    "joints": {"type": "array", "items": {"type": "object", "title": "foxglove.JointState",
-      "properties": {
-        "name": {"type": "string"},
-        "position": {"type": "number", "description": "rad"},
-        "velocity": {"type": "number", "description": "rad/s"},
-        "effort": {"type": "number", "description": "N m"}}}},
-    "k": {"type": "integer"}, "phase": {"type": "string"},
-    "sample": {"type": ["integer", "null"]}, "base_x": {"type": ["number", "null"]}
-  }
-}"#;
+/// Every topic of a runtime log, in registration order.
+pub const TOPICS: [Topic; 7] = [
+    COMMAND,
+    FEEDBACK,
+    REFERENCE,
+    JOINT_STATES,
+    TIMING,
+    EVENTS,
+    ROBOT_DESCRIPTION,
+];
 
 const COMMAND_SCHEMA: &str = r#"{
   "title": "runtime.Command",
@@ -91,33 +70,13 @@ const TIMING_SCHEMA: &str = r#"{
   }
 }"#;
 
-const EVENT_SCHEMA: &str = r#"{
-  "title": "runtime.Event",
-  "description": "Start, phase changes, faults, signals, refusals and the end of a run, with a human-readable reason.",
-  "type": "object",
-  "properties": {
-    "k": {"type": "integer"},
-    "kind": {"enum": ["start", "phase", "fault", "signal", "refused", "exit_unconfirmed", "bus_warning", "note", "finished"]},
-    "phase": {"type": ["string", "null"]},
-    "joint": {"type": ["string", "null"]},
-    "reason": {"type": "string"},
-    "detail": {}
-  }
-}"#;
-
-const ROBOT_SCHEMA: &str = r#"{
-  "title": "runtime.RobotDescription",
-  "type": "object",
-  "properties": {"urdf": {"type": "string"}, "path": {"type": "string"}}
-}"#;
-
 #[cfg(test)]
 mod tests {
     #[test]
-    fn schemas_are_json() {
-        for (_, _, s) in super::topics() {
-            let v: serde_json::Value = serde_json::from_str(s).unwrap();
-            assert!(v["title"].is_string());
+    fn schemas_are_json_titled_by_their_name() {
+        for t in super::TOPICS {
+            let v: serde_json::Value = serde_json::from_str(t.schema).unwrap();
+            assert_eq!(v["title"], t.schema_name, "{}", t.name);
         }
     }
 }

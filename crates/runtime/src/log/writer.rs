@@ -15,8 +15,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use canbus::BusMap;
-use mcap::records::{MessageHeader, Metadata};
-use mcap::{Compression, WriteOptions, Writer};
+use gaitlog::{McapLog, Topic, message};
 use serde_json::{Value, json};
 use thiserror::Error;
 
@@ -91,30 +90,28 @@ pub fn start(path: &Path, info: RunInfo) -> Result<(LogSender, LogHandle), LogEr
         path: path.to_path_buf(),
         source,
     };
-    let mut w = WriteOptions::new()
-        .compression(Some(Compression::Zstd))
-        .chunk_size(Some(CHUNK_LIMIT))
-        .library(concat!("runtime ", env!("CARGO_PKG_VERSION")))
-        .create(BufWriter::new(file))
-        .map_err(werr)?;
-    let mut log = Mcap::new(w_channels(&mut w).map_err(werr)?, info.period_ns, info.map);
-    w.write_metadata(&Metadata {
-        name: schema::META_RUN.to_string(),
-        metadata: info.metadata,
-    })
+    let library = concat!("runtime ", env!("CARGO_PKG_VERSION"));
+    let mut w = McapLog::create(
+        BufWriter::new(file),
+        library,
+        Some(CHUNK_LIMIT),
+        &schema::TOPICS,
+    )
     .map_err(werr)?;
+    w.metadata(schema::META_RUN, info.metadata).map_err(werr)?;
     if let Some((p, urdf)) = &info.urdf {
-        let msg = json!({"urdf": urdf, "path": p});
-        log.put(&mut w, schema::ROBOT_DESCRIPTION, 0, &msg)
+        let msg = message::robot_description(urdf, p);
+        w.put(schema::ROBOT_DESCRIPTION.name, 0, &msg)
             .map_err(werr)?;
     }
     // Schemas, channels and the description are on disk before the run.
     w.flush().map_err(werr)?;
+    let log = Mcap::new(w, info.period_ns, info.map);
     let (tx, rx) = channel(super::CHANNEL_CAPACITY);
     let p = path.to_path_buf();
     let thread = std::thread::Builder::new()
         .name("logger".into())
-        .spawn(move || log.run(w, rx, &p))
+        .spawn(move || log.run(rx, &p))
         .map_err(|source| LogError::Create {
             path: path.to_path_buf(),
             source,
@@ -128,24 +125,9 @@ pub fn start(path: &Path, info: RunInfo) -> Result<(LogSender, LogHandle), LogEr
     ))
 }
 
-type W = Writer<BufWriter<File>>;
-
-fn w_channels(w: &mut W) -> Result<Vec<(&'static str, u16)>, mcap::McapError> {
-    let mut ids = Vec::new();
-    for (topic, name, text) in schema::topics() {
-        let schema = w.add_schema(name, "jsonschema", text.as_bytes())?;
-        ids.push((
-            topic,
-            w.add_channel(schema, topic, "json", &BTreeMap::new())?,
-        ));
-    }
-    Ok(ids)
-}
-
-/// The logger's state: channels and the current period's assembly.
+/// The logger's state: the open log and the current period's assembly.
 struct Mcap {
-    channels: Vec<(&'static str, u16)>,
-    sequence: Vec<u32>,
+    w: McapLog<BufWriter<File>>,
     period_ns: u64,
     map: BusMap,
     /// This period's references, per joint.
@@ -153,42 +135,28 @@ struct Mcap {
     /// Latest measured state, per joint.
     states: Vec<Option<(f32, f32, f32)>>,
     end: Option<Value>,
-    messages: u64,
     flushes: u64,
 }
 
 impl Mcap {
-    fn new(channels: Vec<(&'static str, u16)>, period_ns: u64, map: BusMap) -> Self {
+    fn new(w: McapLog<BufWriter<File>>, period_ns: u64, map: BusMap) -> Self {
         let n = map.joints.len();
         Self {
-            sequence: vec![0; channels.len()],
-            channels,
+            w,
             period_ns,
             map,
             refs: vec![None; n],
             states: vec![None; n],
             end: None,
-            messages: 0,
             flushes: 0,
         }
     }
 
-    fn put(&mut self, w: &mut W, topic: &str, t_ns: u64, v: &Value) -> mcap::McapResult<()> {
-        let Some(i) = self.channels.iter().position(|(t, _)| *t == topic) else {
-            return Ok(());
-        };
-        self.sequence[i] += 1;
-        let header = MessageHeader {
-            channel_id: self.channels[i].1,
-            sequence: self.sequence[i],
-            log_time: t_ns,
-            publish_time: t_ns,
-        };
-        self.messages += 1;
-        w.write_to_known_channel(&header, v.to_string().as_bytes())
+    fn put(&mut self, topic: Topic, t_ns: u64, v: &Value) -> mcap::McapResult<()> {
+        self.w.put(topic.name, t_ns, v)
     }
 
-    fn run(mut self, mut w: W, rx: Receiver<Record>, path: &Path) -> Result<LogSummary, LogError> {
+    fn run(mut self, rx: Receiver<Record>, path: &Path) -> Result<LogSummary, LogError> {
         let werr = |source| LogError::Write {
             path: path.to_path_buf(),
             source,
@@ -207,9 +175,9 @@ impl Mcap {
             if failed.is_some() {
                 continue;
             }
-            let mut r = rec.map_or(Ok(()), |rec| self.record(&mut w, rec));
+            let mut r = rec.map_or(Ok(()), |rec| self.record(rec));
             if r.is_ok() && last_flush.elapsed() >= FLUSH_INTERVAL {
-                r = w.flush();
+                r = self.w.flush();
                 self.flushes += 1;
                 last_flush = Instant::now();
             }
@@ -229,49 +197,45 @@ impl Mcap {
                         .collect::<BTreeMap<_, _>>()
                 })
                 .unwrap_or_default();
-            w.write_metadata(&Metadata {
-                name: schema::META_RUN_END.to_string(),
-                metadata,
-            })
-            .map_err(werr)?;
+            self.w
+                .metadata(schema::META_RUN_END, metadata)
+                .map_err(werr)?;
         }
-        w.finish().map_err(werr)?;
-        Ok(LogSummary {
-            messages: self.messages,
-            flushes: self.flushes,
-        })
+        let flushes = self.flushes;
+        let messages = self.w.finish().map_err(werr)?;
+        Ok(LogSummary { messages, flushes })
     }
 
-    fn record(&mut self, w: &mut W, rec: Record) -> mcap::McapResult<()> {
+    fn record(&mut self, rec: Record) -> mcap::McapResult<()> {
         match rec {
             Record::Command(c) => {
                 if c.kind == super::FrameKind::Command {
                     self.refs[c.joint] = Some(c.reference);
                 }
                 let v = j::command(&c, &self.map);
-                self.put(w, schema::COMMAND, c.t_ns, &v)
+                self.put(schema::COMMAND, c.t_ns, &v)
             }
             Record::Feedback(f) => {
                 if let Ok((i, _, s)) = &f.decoded {
                     self.states[*i] = Some((s.q, s.v, s.tau));
                 }
                 let v = j::feedback(&f, &self.map);
-                self.put(w, schema::FEEDBACK, f.t_ns, &v)
+                self.put(schema::FEEDBACK, f.t_ns, &v)
             }
-            Record::Period(p) => self.period(w, &p),
+            Record::Period(p) => self.period(&p),
             Record::Event(e) => {
                 let (v, _) = j::event(&e, &self.map);
                 if let Event::Finished(_) = e.event {
                     self.end = Some(v["detail"].clone());
                 }
-                self.put(w, schema::EVENTS, e.t_ns, &v)
+                self.put(schema::EVENTS, e.t_ns, &v)
             }
         }
     }
 
     /// The end of a period: its reference, the measured joint states and
     /// its timing.
-    fn period(&mut self, w: &mut W, p: &super::PeriodRecord) -> mcap::McapResult<()> {
+    fn period(&mut self, p: &super::PeriodRecord) -> mcap::McapResult<()> {
         let (reference, states) = {
             let names = self.map.joints.iter().map(|j| j.name.as_str());
             let reference =
@@ -284,24 +248,24 @@ impl Mcap {
                         "k": p.k, "phase": p.phase.name(), "sample": p.sample,
                         "cycle": p.sample.map(|s| s / p.cycle_len.max(1)), "base_x": p.base_x,
                     });
-                    j::joint_states(p.deadline_ns, joints, extra)
+                    message::joint_states(p.deadline_ns, joints, extra)
                 });
             let states = self.states.iter().any(Option::is_some).then(|| {
                 let joints = names
                     .zip(&self.states)
                     .filter_map(|(n, s)| s.map(|(q, v, t)| (n, q, v, t)));
-                j::joint_states(p.end_ns, joints, json!({"k": p.k}))
+                message::joint_states(p.end_ns, joints, json!({"k": p.k}))
             });
             (reference, states)
         };
         self.refs.fill(None);
         if let Some(v) = reference {
-            self.put(w, schema::REFERENCE, p.deadline_ns, &v)?;
+            self.put(schema::REFERENCE, p.deadline_ns, &v)?;
         }
         if let Some(v) = states {
-            self.put(w, schema::JOINT_STATES, p.end_ns, &v)?;
+            self.put(schema::JOINT_STATES, p.end_ns, &v)?;
         }
         let v = j::timing(p, self.period_ns);
-        self.put(w, schema::TIMING, p.deadline_ns, &v)
+        self.put(schema::TIMING, p.deadline_ns, &v)
     }
 }
