@@ -19,6 +19,7 @@ fn bench(c: &mut Criterion) {
     let mut zb = za.clone();
     problem.perturb(&mut zb, 1, 0.1);
     let mut nlp = DirconNlp::new(problem);
+    nlp.curvature = Curvature::Exact;
     let (m, nj) = (nlp.num_constraints(), nlp.jacobian_structure().len());
     let nh = nlp.hessian_structure().unwrap().len();
     println!(

@@ -37,6 +37,9 @@ fn jacobian_and_hessian_match_finite_differences() {
     let model = hopper();
     let problem = Dircon::new(&model, drop_and_land(4)).unwrap();
     let mut nlp = DirconNlp::new(problem);
+    // The exact second derivatives (the default projects them far from
+    // feasibility).
+    nlp.curvature = Curvature::Exact;
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     let mut rng = StdRng::seed_from_u64(3);
     for _ in 0..3 {

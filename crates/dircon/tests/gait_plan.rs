@@ -213,13 +213,14 @@ fn the_trajectory_file_follows_the_conventions() {
 }
 
 #[test]
-fn an_impossible_torque_limit_ends_infeasible_and_names_what_stays_violated() {
+fn an_impossible_stride_ends_infeasible_and_names_what_stays_violated() {
+    // 2 m in 0.72 s, with legs 0.8 m long.
     let options = PlanOptions {
         config: GaitConfig {
-            torque_limit_nm: 1.0,
+            stride_m: 2.0,
             ..GaitConfig::default()
         },
-        max_iter: 100,
+        max_iter: 150,
         ..PlanOptions::default()
     };
     let p = plan(DEFAULT_URDF, &options).unwrap();
@@ -246,4 +247,67 @@ fn a_bad_configuration_names_its_line() {
         ..GaitConfig::default()
     };
     assert!(GaitProblem::new(&model, GaitKind::Symmetric, cfg).is_err());
+}
+
+/// Issue 4: the figures, the animation and the MCAP log of a planned gait.
+#[test]
+fn the_plan_is_drawn_and_logged() {
+    let p = planned(GaitKind::Symmetric);
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("plan_visuals");
+    let _ = std::fs::remove_dir_all(&dir);
+    let files = dircon::plan::visuals::write_visuals(p, &dir).unwrap();
+    for figure in [
+        viz::Figure::Joints,
+        viz::Figure::Symmetry,
+        viz::Figure::Forces,
+        viz::Figure::Base,
+        viz::Figure::Swing,
+        viz::Figure::KeyFrames,
+    ] {
+        let (w, h) = figure.size(1);
+        let png = dir.join("plots").join(format!("{}.png", figure.stem()));
+        assert!(files.contains(&png), "{}", png.display());
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!((info.width, info.height), (w, h), "{}", png.display());
+        // Drawn: many pixels differ from the background (the first pixel).
+        let px = info.line_size / info.width as usize;
+        let pixels: Vec<&[u8]> = buf[..info.buffer_size()].chunks(px).collect();
+        let drawn = pixels.iter().filter(|c| **c != pixels[0]).count();
+        assert!(
+            drawn > (w * h / 50) as usize,
+            "{}: {drawn} drawn pixels",
+            png.display()
+        );
+        let svg = std::fs::read_to_string(png.with_extension("svg")).unwrap();
+        assert!(svg.contains("<svg") && svg.contains(&format!("width=\"{w}\"")));
+        assert!(svg.matches("<polyline").count() + svg.matches("<path").count() > 3);
+    }
+    let gif = std::fs::read(dir.join("walk.gif")).unwrap();
+    assert!(gif.starts_with(b"GIF89a") && gif.len() > 10_000);
+    // The log: every topic with its schema, one sample per 10 ms over the
+    // cycles.
+    let buf = std::fs::read(dir.join("plan.mcap")).unwrap();
+    let mut counts = std::collections::BTreeMap::<String, (String, usize)>::new();
+    for m in mcap::MessageStream::new(&buf).unwrap() {
+        let m = m.unwrap();
+        let schema = m.channel.schema.as_ref().unwrap().name.clone();
+        counts
+            .entry(m.channel.topic.clone())
+            .or_insert((schema, 0))
+            .1 += 1;
+    }
+    let samples = dircon::plan::visuals::CYCLES * (output::sample_times(0.72).len() - 1) + 1;
+    assert_eq!(counts["/robot_description"].1, 1);
+    for (topic, schema) in [
+        ("/tf", "foxglove.FrameTransforms"),
+        ("/joint_states", "foxglove.JointStates"),
+        ("/contact_forces", "gaitlog.ContactForces"),
+    ] {
+        assert_eq!(counts[topic], (schema.to_string(), samples), "{topic}");
+    }
+    assert!(counts["/events"].1 >= 3);
 }

@@ -26,7 +26,8 @@ fn slot_names(plan: &PlannedGait, m: usize) -> Vec<(String, &'static str)> {
 /// The sample times of one cycle: every 10 ms from 0, and the period
 /// itself when it falls on the grid (so that the file closes the cycle).
 pub fn sample_times(duration: f64) -> Vec<f64> {
-    let n = (duration / SAMPLE_PERIOD + 1e-9).floor() as usize;
+    // Durations come from solved time steps: 0.72 may be 0.7199999999.
+    let n = (duration / SAMPLE_PERIOD + 1e-6).floor() as usize;
     (0..=n).map(|k| k as f64 * SAMPLE_PERIOD).collect()
 }
 

@@ -324,6 +324,9 @@ pub(crate) struct Run<'s> {
     /// Smallest violation seen, and the iteration it was seen.
     pub best_violation: f64,
     pub last_violation_progress: usize,
+    /// Consecutive elastic steps, and the violation when they began.
+    pub elastic_streak: usize,
+    pub elastic_streak_violation: f64,
     pub iteration: usize,
     pub start: Instant,
     pub scratch_n: Vec<f64>,
@@ -354,6 +357,8 @@ impl<'s> Run<'s> {
             restoration: None,
             best_violation: f64::INFINITY,
             last_violation_progress: 0,
+            elastic_streak: 0,
+            elastic_streak_violation: f64::INFINITY,
             iteration: 0,
             start,
             scratch_n: vec![0.0; s.n],
@@ -469,6 +474,27 @@ impl<'s> Run<'s> {
             && r.inf_pr_unscaled <= st.tol_primal_unscaled
     }
 
+    /// Whether the constraints look locally infeasible in the way the
+    /// feasibility test cannot see: every one of `ELASTIC_STALL` steps in a
+    /// row needed the elastic QP (no linearisation was consistent) and the
+    /// violation fell by less than a tenth over them. On the gait with a
+    /// 1 N m torque limit the elastic steps went on for hundreds of
+    /// iterations, the violation creeping from 1.08 to 1.07 (measured).
+    fn elastic_stalled(&mut self, source: StepSource) -> bool {
+        const ELASTIC_STALL: usize = 25;
+        if source != StepSource::ElasticQp {
+            self.elastic_streak = 0;
+            return false;
+        }
+        if self.elastic_streak == 0 {
+            self.elastic_streak_violation = self.residuals.inf_pr;
+        }
+        self.elastic_streak += 1;
+        self.elastic_streak >= ELASTIC_STALL
+            && self.residuals.inf_pr > 0.9 * self.elastic_streak_violation
+            && self.residuals.inf_pr > self.settings().tol_primal
+    }
+
     /// The main loop; returns the final status.
     fn iterate<P: Nlp, L: IterationLog>(
         &mut self,
@@ -513,6 +539,13 @@ impl<'s> Run<'s> {
             match self.take_step(eval, log)? {
                 Ok(record) => last = record,
                 Err(status) => return Ok(status),
+            }
+            if self.elastic_stalled(last.source) {
+                log.message(
+                    self.iteration,
+                    "every linearisation inconsistent and the violation stalled: locally infeasible",
+                );
+                return Ok(SqpStatus::LocalInfeasibility);
             }
             self.iteration += 1;
         }
