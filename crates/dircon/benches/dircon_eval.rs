@@ -5,7 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use dircon::gait::{GaitConfig, GaitKind, GaitProblem, planar_model};
 use dircon::sqp::Nlp;
-use dircon::transcription::{Dircon, DirconNlp};
+use dircon::transcription::{Curvature, Dircon, DirconNlp};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
