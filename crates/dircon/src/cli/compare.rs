@@ -54,17 +54,40 @@ const ROWS: [Row; 10] = [
     }),
 ];
 
+/// A bar over the comparison's stages on standard error, when the
+/// iteration tables are hidden (with them, they are the progress); hidden
+/// by itself when standard error is not a terminal.
+fn progress(args: &CompareArgs) -> indicatif::ProgressBar {
+    if !(args.inputs.quiet || args.json) {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(3);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} ({elapsed})")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
 pub fn run(args: CompareArgs) -> Result<(), Failure> {
+    let bar = progress(&args);
+    bar.set_message("planning the symmetric gait");
     let symmetric = args.inputs.plan(GaitKind::Symmetric, args.json)?;
     write(&symmetric, &args.out)?;
+    bar.inc(1);
+    bar.set_message("planning the baseline");
     let baseline = args.inputs.plan(GaitKind::Baseline, args.json)?;
     write(&baseline, &args.out.join("baseline"))?;
+    bar.inc(1);
+    bar.set_message("drawing the comparison");
     let figures = dircon::plan::visuals::write_comparison(
         &symmetric,
         &baseline,
         &args.out.join("plots").join("compare"),
     )
     .map_err(Failure::Internal)?;
+    bar.finish_and_clear();
     let (s, b) = (&symmetric.summary, &baseline.summary);
     let comparison = json!({ "symmetric": s, "baseline": b });
     let path = args.out.join("compare.json");
