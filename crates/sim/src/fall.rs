@@ -5,11 +5,11 @@
 use crate::config::FallConfig;
 use crate::error::{Result, SimError};
 use crate::robot::SimRobot;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// Why a run counts as a fall.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum FallReason {
     BaseTooLow {
@@ -43,7 +43,7 @@ impl fmt::Display for FallReason {
 }
 
 /// The first fall of a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fall {
     pub time_s: f64,
     pub reason: FallReason,

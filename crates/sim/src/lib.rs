@@ -4,11 +4,13 @@
 //!
 //! - [`track`]: offline tracking of a 100 Hz `trajectory.csv` for N
 //!   cycles, returning a [`Report`] (serde, for `summary.json`) and an
-//!   in-memory [`SimLog`] for plots, CSV and MCAP.
+//!   in-memory [`SimLog`] for plots, CSV and MCAP ([`mcap`]: the log in
+//!   the project's shared MCAP layout).
 //! - [`SimRobot`]: the stepping interface, one physics step at a time,
 //!   joints driven by PD set-points ([`SetPoint`]) or torques.
 //! - [`SharedRobot`] / [`JointHandle`]: the whole robot behind per-joint
-//!   driver models (canbus's simulated MIT drivers).
+//!   driver models (canbus's simulated MIT drivers), and the [`Gantry`]
+//!   it hangs on until they are powered.
 //! - [`Trajectory`]: the CSV reader of CONVENTIONS.md.
 //! - [`PhysicsModel`]: the rapier multibody built from our own
 //!   `dynamics::Model`, read and written in its coordinates.
@@ -22,8 +24,10 @@ pub mod driver;
 pub mod error;
 pub mod fall;
 pub mod gait;
+pub mod gantry;
 pub mod ground;
 pub mod log;
+pub mod mcap;
 pub mod metrics;
 pub mod model;
 mod plan;
@@ -36,7 +40,8 @@ pub mod trajectory;
 pub use config::{Gains, SimConfig};
 pub use driver::{Drive, SetPoint};
 pub use error::{Result, SimError};
-pub use fall::{Fall, FallReason};
+pub use fall::{Fall, FallDetector, FallReason};
+pub use gantry::Gantry;
 pub use ground::Ground;
 pub use log::{LogSample, SimLog};
 pub use model::{BuildOptions, PhysicsModel};

@@ -14,7 +14,7 @@ use crate::ground::Ground;
 use crate::model::{BuildOptions, PhysicsModel};
 use dynamics::RootJoint;
 use nalgebra::Vector3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How to build a [`SimRobot`].
 #[derive(Debug, Clone, PartialEq)]
@@ -64,7 +64,7 @@ pub struct JointState {
 }
 
 /// The planar base's coordinates (x, z, pitch) and their rates.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct BaseState {
     pub x: f64,
     pub z: f64,
@@ -88,6 +88,9 @@ pub struct SimRobot {
     link_forces: Vec<Vector3<f64>>,
     contact_threshold: f64,
     base: Option<[usize; 3]>,
+    /// The planar base's pose while a gantry holds it (see
+    /// [`SimRobot::hold_base`]).
+    held_base: Option<[f64; 3]>,
 }
 
 impl SimRobot {
@@ -135,6 +138,7 @@ impl SimRobot {
             link_forces: vec![Vector3::zeros(); links],
             contact_threshold: options.contact_force_threshold,
             base,
+            held_base: None,
         };
         robot.refresh();
         Ok(robot)
@@ -210,6 +214,41 @@ impl SimRobot {
         self.drives.get(joint).copied()
     }
 
+    /// Holds the planar base still at `pose` (x, z, pitch), as a gantry
+    /// holds a robot that is not yet walking: after every step the base is
+    /// put back there at rest, while the joints move freely.  `None`
+    /// releases it.  Simulated drivers need this: the robot must not fall
+    /// while the drivers are still unpowered, before a controller has
+    /// brought the legs to the gait's first pose.
+    pub fn hold_base(&mut self, pose: Option<[f64; 3]>) -> Result<()> {
+        let Some(base) = self.base else {
+            return Err(SimError::ConfigInvalid(
+                "only a planar base can be held by a gantry".into(),
+            ));
+        };
+        if let Some(p) = pose {
+            if let Some(i) = p.iter().position(|x| !x.is_finite()) {
+                return Err(SimError::NonFinite {
+                    what: "gantry pose",
+                    index: i,
+                });
+            }
+            let (mut q, mut v) = (self.q.clone(), self.v.clone());
+            for (k, &i) in base.iter().enumerate() {
+                q[i] = p[k];
+                v[i] = 0.0;
+            }
+            self.set_state(&q, &v)?;
+        }
+        self.held_base = pose;
+        Ok(())
+    }
+
+    /// Whether a gantry holds the base.
+    pub fn base_held(&self) -> bool {
+        self.held_base.is_some()
+    }
+
     /// Puts the robot at `q`, `v` (model order, root included).
     pub fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<()> {
         self.physics.set_state(q, v)?;
@@ -232,6 +271,15 @@ impl SimRobot {
         self.physics.step(self.step);
         self.steps += 1;
         self.refresh();
+        if let (Some(pose), Some(base)) = (self.held_base, self.base) {
+            for (k, &i) in base.iter().enumerate() {
+                self.q[i] = pose[k];
+                self.v[i] = 0.0;
+            }
+            let (q, v) = (self.q.clone(), self.v.clone());
+            self.physics.set_state(&q, &v)?;
+            self.refresh();
+        }
         if self.q.iter().chain(&self.v).any(|x| !x.is_finite()) {
             return Err(SimError::Diverged { time: self.time() });
         }

@@ -3,7 +3,14 @@
 //!
 //! ```text
 //! mit-sim --iface vcan0 --config models/can.toml
+//! mit-sim --iface vcan0 --config models/can.toml --physics --trajectory out/trajectory.csv
 //! ```
+//!
+//! With `--physics` (built with the `physics` feature) the drivers move
+//! the whole robot of the URDF in crates/sim's physics instead of one
+//! inertia each: it hangs on a gantry until the gait's first sample is
+//! commanded, then walks on the ground; the stop prints (and `--summary`
+//! writes) whether it fell and how far it walked.
 //!
 //! Prints `mit-sim: ready ...` on stdout once it listens, so that scripts
 //! and tests can wait for it.  Exit codes (CONVENTIONS.md): 0 after SIGTERM
@@ -49,6 +56,113 @@ struct Args {
     /// List the motor presets and exit.
     #[arg(long)]
     list_presets: bool,
+    /// Back the drivers with the whole-robot physics of crates/sim (needs
+    /// the `physics` feature: `cargo build -p canbus --features physics`).
+    #[arg(long, requires = "trajectory")]
+    physics: bool,
+    /// The gait the runtime will play (`dircon plan`'s trajectory.csv): the
+    /// physics releases the robot into its initial state.
+    #[arg(long)]
+    trajectory: Option<PathBuf>,
+    /// The robot [default: biped.urdf beside the bus map].
+    #[arg(long)]
+    urdf: Option<PathBuf>,
+    /// Simulation settings, crates/sim's TOML [default: its defaults with a
+    /// 1 ms physics step].
+    #[arg(long)]
+    sim_config: Option<PathBuf>,
+    /// Write the physics summary (fell or not, distance) as JSON here.
+    #[arg(long)]
+    summary: Option<PathBuf>,
+}
+
+#[cfg(feature = "physics")]
+use canbus::sim::physics::PhysicsRobot as Physics;
+
+/// Stands in for the physics in a build without it (never constructed).
+#[cfg(not(feature = "physics"))]
+enum Physics {}
+
+#[cfg(not(feature = "physics"))]
+impl Physics {
+    fn watch(&mut self, _: Duration, _: &[canbus::sim::SimDriver]) {}
+}
+
+/// The drivers of `map`: each with its own rigid joint, or all behind the
+/// physics with `--physics`.
+#[cfg(feature = "physics")]
+fn drivers(
+    args: &Args,
+    map: &BusMap,
+    config: &std::path::Path,
+) -> Result<(SimServer, Option<Physics>), (u8, String)> {
+    if !args.physics {
+        return Ok((SimServer::from_config(map), None));
+    }
+    let bad = |m: String| (EXIT_BAD_INPUT, m);
+    let urdf = args
+        .urdf
+        .clone()
+        .unwrap_or_else(|| config.with_file_name("biped.urdf"));
+    let traj = args
+        .trajectory
+        .as_deref()
+        .ok_or_else(|| bad("--physics needs --trajectory".into()))?;
+    let (physics, drivers) = Physics::load(map, &urdf, traj, args.sim_config.as_deref())
+        .map_err(|e| bad(e.to_string()))?;
+    Ok((SimServer::new(drivers), Some(physics)))
+}
+
+#[cfg(not(feature = "physics"))]
+fn drivers(
+    args: &Args,
+    map: &BusMap,
+    _: &std::path::Path,
+) -> Result<(SimServer, Option<Physics>), (u8, String)> {
+    if args.physics {
+        return Err((
+            EXIT_BAD_INPUT,
+            "--physics: this mit-sim was built without the `physics` feature \
+             (cargo build -p canbus --features physics)"
+                .into(),
+        ));
+    }
+    Ok((SimServer::from_config(map), None))
+}
+
+/// Prints the physics summary and writes it where `--summary` says.
+#[cfg(feature = "physics")]
+fn finish(args: &Args, physics: &Physics) -> Result<(), (u8, String)> {
+    eprintln!("mit-sim: physics: {}", physics.summary());
+    match &args.summary {
+        Some(path) => physics
+            .write_summary(path)
+            .map_err(|e| (1, format!("cannot write {}: {e}", path.display()))),
+        None => Ok(()),
+    }
+}
+
+/// The ready line's note on the physics: its step and how much faster
+/// than real time it runs here (measured on 200 steps).
+#[cfg(feature = "physics")]
+fn physics_note(physics: &Physics) -> Result<String, (u8, String)> {
+    let rtf = physics
+        .real_time_factor(200)
+        .map_err(|e| (1, format!("measuring the physics: {e}")))?;
+    Ok(format!(
+        ", physics step {:.2} ms, real-time factor {rtf:.2}",
+        1e3 * physics.step()
+    ))
+}
+
+#[cfg(not(feature = "physics"))]
+fn physics_note(physics: &Physics) -> Result<String, (u8, String)> {
+    match *physics {}
+}
+
+#[cfg(not(feature = "physics"))]
+fn finish(_: &Args, physics: &Physics) -> Result<(), (u8, String)> {
+    match *physics {}
 }
 
 const EXIT_BAD_INPUT: u8 = 2;
@@ -137,18 +251,29 @@ fn run(args: &Args) -> Result<ExitCode, (u8, String)> {
         });
     }
 
-    let mut server = SimServer::from_config(&map);
+    let (mut server, mut physics) = drivers(args, &map, config)?;
     let mut bus =
         SocketCanBus::open(iface, &server.command_ids()).map_err(|e| bad(e.to_string()))?;
     let ids: Vec<String> = map.joints.iter().map(|j| j.can_id.to_string()).collect();
+    let note = match &physics {
+        Some(p) => physics_note(p)?,
+        None => String::new(),
+    };
     println!(
-        "mit-sim: ready: serving {} drivers on {iface} (CAN ids {})",
+        "mit-sim: ready: serving {} drivers on {iface} (CAN ids {}){note}",
         map.joints.len(),
         ids.join(",")
     );
     let _ = std::io::stdout().flush();
 
-    let result = server.serve(&mut bus, &stop);
+    let result = server.serve_with(&mut bus, &stop, &mut |now, d| {
+        if let Some(p) = physics.as_mut() {
+            p.watch(now, d);
+        }
+    });
+    if let Some(p) = &physics {
+        finish(args, p)?;
+    }
     for (j, d) in map.joints.iter().zip(server.drivers()) {
         let s = d.stats();
         eprintln!(

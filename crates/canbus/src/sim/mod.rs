@@ -3,6 +3,8 @@
 
 mod driver;
 mod joint;
+#[cfg(feature = "physics")]
+pub mod physics;
 mod server;
 
 pub use driver::{DEFAULT_STEP, DEFAULT_WATCHDOG, DriverParams, DriverStats, Mode, SimDriver};
@@ -15,18 +17,24 @@ impl SimDriver {
     /// A driver as the bus map describes it, with a [`RigidJoint`] that
     /// starts at the joint's configured initial position.
     pub fn from_config(j: &JointConfig, map: &BusMap) -> Self {
-        let mut p = DriverParams::new(j.can_id, j.master_id, j.ranges);
-        p.reply_len = j.reply_len;
-        p.watchdog = map.sim.watchdog();
-        p.step = map.sim.step();
-        p.torque_limit = j.sim.torque_limit.unwrap_or(j.ranges.t.max);
         let q0 = j.motor_position(j.sim.initial_position);
         let model = RigidJoint::new(
             f64::from(j.sim.inertia),
             f64::from(j.sim.damping),
             q0.into(),
         );
-        Self::new(p, Box::new(model))
+        Self::with_model(j, map, Box::new(model))
+    }
+
+    /// A driver as the bus map describes it (ids, ranges, watchdog, step,
+    /// torque limit) moving `model`.
+    pub fn with_model(j: &JointConfig, map: &BusMap, model: Box<dyn JointModel>) -> Self {
+        let mut p = DriverParams::new(j.can_id, j.master_id, j.ranges);
+        p.reply_len = j.reply_len;
+        p.watchdog = map.sim.watchdog();
+        p.step = map.sim.step();
+        p.torque_limit = j.sim.torque_limit.unwrap_or(j.ranges.t.max);
+        Self::new(p, model)
     }
 }
 

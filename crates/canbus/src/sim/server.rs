@@ -55,11 +55,32 @@ impl SimServer {
     /// Answers every frame until `stop` is set or the bus faults.  Time
     /// starts at the call.
     pub fn serve(&mut self, bus: &mut dyn Bus, stop: &AtomicBool) -> Result<(), BusError> {
+        self.serve_with(bus, stop, &mut |_, _| {})
+    }
+
+    /// [`serve`](Self::serve), calling `watch` with the time and the
+    /// drivers after every frame and every idle wake-up: what a model behind
+    /// the drivers needs to see of their commands (e.g. the physics
+    /// releasing its robot once the gait starts).
+    ///
+    /// Every driver is brought up to the frame's time before the addressed
+    /// one answers: drivers whose joints are coupled (one physics world
+    /// behind all of them) then reply with the state of the world now, not
+    /// with the state at which the slowest of them last stepped it.
+    pub fn serve_with(
+        &mut self,
+        bus: &mut dyn Bus,
+        stop: &AtomicBool,
+        watch: &mut dyn FnMut(Duration, &[SimDriver]),
+    ) -> Result<(), BusError> {
         let epoch = Instant::now();
         while !stop.load(Ordering::Relaxed) {
             match bus.recv(Instant::now() + IDLE_WAKE) {
                 Ok(Some(f)) => {
                     let now = epoch.elapsed();
+                    for d in &mut self.drivers {
+                        d.advance(now);
+                    }
                     match self
                         .drivers
                         .iter_mut()
@@ -80,6 +101,7 @@ impl SimServer {
             for d in &mut self.drivers {
                 d.advance(now);
             }
+            watch(now, &self.drivers);
         }
         Ok(())
     }

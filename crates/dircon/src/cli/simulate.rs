@@ -2,6 +2,9 @@
 //! for N cycles (paper section 5.2; crates/sim does the work), the report
 //! printed and written to `summary.json`; `--compare` simulates the
 //! symmetric and the baseline gait and prints section 5.4's comparison.
+//! Beside each summary: the run's MCAP log (`sim.mcap`, the topics of the
+//! runtime's logs) and planned against simulated joint positions
+//! (`plots/tracking.png`, the paper's Figure 6).
 //!
 //! Exit codes: 2 for a missing or malformed trajectory, configuration or
 //! URDF (the message names the file and line), 3 when the robot fell (the
@@ -10,7 +13,8 @@
 
 use super::Failure;
 use anyhow::anyhow;
-use sim::{Report, SimConfig, SimError, Trajectory, TrajectoryError};
+use sim::trajectory::TrajectoryError;
+use sim::{Report, SimConfig, SimError, Trajectory};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -33,7 +37,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub urdf: Option<PathBuf>,
     /// Multiply every PD gain by this (0.1: drivers too soft to track).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub gain_scale: f64,
     /// Track with PD alone, without the planned torque as feedforward.
     #[arg(long)]
@@ -62,9 +66,8 @@ const PAPER: [(&str, f64, f64); 2] = [("symmetric", 0.772, 8.4), ("baseline", 1.
 
 pub fn run(args: SimulateArgs) -> Result<(), Failure> {
     let urdf = match &args.urdf {
-        Some(path) => std::fs::read_to_string(path).map_err(|e| {
-            Failure::BadInput(anyhow!("cannot read URDF {}: {e}", path.display()))
-        })?,
+        Some(path) => std::fs::read_to_string(path)
+            .map_err(|e| Failure::BadInput(anyhow!("cannot read URDF {}: {e}", path.display())))?,
         None => super::model::BIPED_URDF.to_string(),
     };
     let config = config(&args)?;
@@ -73,15 +76,15 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
     } else {
         vec![("", &args.trajectory)]
     };
-    let mut reports = Vec::new();
+    let (mut reports, mut files) = (Vec::new(), Vec::new());
     for (name, path) in &runs {
         let trajectory = Trajectory::load(path).map_err(|e| bad_trajectory(e, path))?;
-        let report = sim::track(&urdf, &trajectory, &config)
-            .map_err(|e| sim_failure(e, path))?
-            .report;
-        let summary = summary_json(&report, path, &config, &args)?;
-        write_summary(&args.out.join(name), &summary)?;
-        reports.push((*name, summary, report));
+        let outcome = sim::track(&urdf, &trajectory, &config).map_err(|e| sim_failure(e, path))?;
+        let summary = summary_json(&outcome.report, path, &config, &args)?;
+        let dir = args.out.join(name);
+        write_summary(&dir, &summary)?;
+        files.extend(write_log_and_plot(&dir, &urdf, path, &outcome)?);
+        reports.push((*name, summary, outcome.report));
     }
     if args.json {
         let value = match reports.as_slice() {
@@ -99,6 +102,9 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
         }
         if args.compare {
             print!("{}", comparison(&reports));
+        }
+        for f in &files {
+            println!("  wrote {}", f.display());
         }
     }
     fell(&reports)
@@ -132,7 +138,8 @@ fn bad_trajectory(e: TrajectoryError, path: &Path) -> Failure {
     match e {
         TrajectoryError::Read { .. } => Failure::BadInput(anyhow!(
             "{e} (plan one first: dircon plan --out {})",
-            path.parent().map_or(".".into(), |p| p.display().to_string())
+            path.parent()
+                .map_or(".".into(), |p| p.display().to_string())
         )),
         e => Failure::BadInput(e.into()),
     }
@@ -176,6 +183,36 @@ fn write_summary(dir: &Path, summary: &serde_json::Value) -> Result<(), Failure>
         .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))
 }
 
+/// The run's MCAP log (`sim.mcap`, the runtime's topics) and the paper's
+/// Figure 6, planned against simulated joint positions
+/// (`plots/tracking.png`, `.svg`), beside its summary.
+fn write_log_and_plot(
+    dir: &Path,
+    urdf: &str,
+    trajectory: &Path,
+    outcome: &sim::TrackOutcome,
+) -> Result<Vec<PathBuf>, Failure> {
+    let internal = |what: &str, e: &dyn std::fmt::Display| {
+        Failure::Internal(anyhow!("writing {what} in {}: {e}", dir.display()))
+    };
+    if outcome.log.samples.len() < 2 {
+        return Ok(Vec::new());
+    }
+    let mcap = dir.join("sim.mcap");
+    sim::mcap::write_mcap(&mcap, &outcome.log, &outcome.report, urdf)
+        .map_err(|e| internal("the log", &e))?;
+    let plan =
+        gaitlog::GaitSeries::read_csv(trajectory).map_err(|e| Failure::BadInput(e.into()))?;
+    let run = sim::mcap::run_series(&outcome.log).map_err(|e| internal("the plot", &e))?;
+    let plots = dir.join("plots");
+    std::fs::create_dir_all(&plots).map_err(|e| internal("plots/", &e))?;
+    let mut files = vec![mcap];
+    files.extend(
+        viz::write_tracking_figure(&plan, &run, &plots).map_err(|e| internal("the plot", &e))?,
+    );
+    Ok(files)
+}
+
 fn opt(x: Option<f64>) -> String {
     x.map_or("-".into(), |v| format!("{v:.4}"))
 }
@@ -189,7 +226,13 @@ fn table(name: &str, report: &Report) -> String {
     let _ = write!(s, "{report}");
     let _ = writeln!(s, "step lengths per cycle (m):\n  cycle   left      right");
     for c in &report.step_lengths_per_cycle {
-        let _ = writeln!(s, "  {:>5}   {:<8}  {:<8}", c.cycle, opt(c.left), opt(c.right));
+        let _ = writeln!(
+            s,
+            "  {:>5}   {:<8}  {:<8}",
+            c.cycle,
+            opt(c.left),
+            opt(c.right)
+        );
     }
     s
 }
@@ -212,7 +255,8 @@ fn comparison(reports: &[(&str, serde_json::Value, Report)]) -> String {
             r.step_length_asymmetry
                 .map_or("-".into(), |a| format!("{:.1}", 100.0 * a)),
             r.peak_torque_nm.overall,
-            r.specific_resistance.map_or("-".into(), |x| format!("{x:.3}")),
+            r.specific_resistance
+                .map_or("-".into(), |x| format!("{x:.3}")),
             if r.fell { "yes" } else { "no" },
             sr,
             peak

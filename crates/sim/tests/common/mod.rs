@@ -2,6 +2,8 @@
 //! a reference integrator of our own dynamics.
 #![allow(dead_code)]
 
+pub mod walk;
+
 use dynamics::{Model, RootJoint};
 use nalgebra::{DMatrix, DVector};
 
@@ -139,4 +141,57 @@ pub fn rk4_free(
         v += (&a1 + &a2 * 2.0 + &a3 * 2.0 + &a4) * (h / 6.0);
     }
     (q, v)
+}
+
+/// The robot's bus map (models/can.toml).
+pub const BUS_MAP: &str = include_str!("../../../../models/can.toml");
+
+/// The default symmetric gait as `dircon plan` wrote it (see
+/// tests/data/README.md): an input for the tests that drive the physics
+/// over a bus, where planning in the test (or in the VM) would take
+/// minutes.
+pub const PLANNED_GAIT: &str = include_str!("../data/symmetric_trajectory.csv");
+
+/// `models/can.toml` made to carry `gait`: every joint's gains replaced
+/// by the simulation's defaults (`SimConfig`), the damping capped at what
+/// the driver's KD range carries, and a joint's velocity range widened
+/// where the gait is faster than it (to 1.25 times the gait's fastest).
+/// The bus map's own gains are a tenth of what the simulated robot needs
+/// to walk (crates/sim README), and its ankle drivers (AK80-6 v1.0 behind
+/// 20:1) carry +/-2.25 rad/s at the ankle where the planned gait reaches
+/// 4.3 rad/s: the commanded velocity would be clamped, and the damping
+/// would brake the ankle a third of the cycle.  Both are facts about the
+/// bench configuration, not about the pipeline these tests check.
+pub fn bus_map_for(gait: &sim::Trajectory) -> String {
+    let map = canbus::BusMap::parse(BUS_MAP, "models/can.toml".as_ref()).expect("can.toml");
+    let config = sim::SimConfig::default();
+    let mut out = String::new();
+    let mut joint: Option<&canbus::JointConfig> = None;
+    for line in BUS_MAP.lines() {
+        let key = line.split('=').next().unwrap_or("").trim();
+        if key == "name" {
+            let name = line.split('"').nth(1).unwrap_or("");
+            joint = map.joint(name);
+        }
+        let gains = joint.and_then(|j| Some((j, config.gains_for(&j.name)?)));
+        match (key, gains) {
+            ("kp", Some((_, g))) => out += &format!("kp = {:.3}\n", g.kp),
+            ("kd", Some((j, g))) => {
+                let g2 = f64::from(j.gear_ratio * j.gear_ratio);
+                out += &format!("kd = {:.3}\n", g.kd.min(f64::from(j.ranges.kd.max) * g2));
+                let fastest = gait
+                    .joint(&j.name)
+                    .map_or(0.0, |t| t.v.iter().fold(0.0, |m: f64, v| m.max(v.abs())));
+                let needed = 1.25 * fastest * f64::from(j.gear_ratio);
+                if needed > f64::from(j.ranges.v.max) {
+                    out += &format!("ranges = {{ v = [{:.1}, {:.1}] }}\n", -needed, needed);
+                }
+            }
+            _ => {
+                out += line;
+                out.push('\n');
+            }
+        }
+    }
+    out
 }
