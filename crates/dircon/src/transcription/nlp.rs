@@ -167,7 +167,7 @@ pub enum Curvature {
     /// Projected while some block's residual exceeds the threshold, exact
     /// once every block nearly holds (where the exact Hessian gives fast
     /// local convergence and projection only linear: on the gait, 117
-    /// iterations projected against about 55 adaptive).
+    /// iterations projected against 33 adaptive).
     Adaptive { threshold: f64 },
 }
 
