@@ -1,7 +1,11 @@
-//! Plans the default symmetric gait (or `baseline`) from the straight-line
-//! guess with the iteration table; `cont` adds time-step continuation.
-//! Work in progress: the default gait does not converge yet (see the
-//! closing note of this change and issue 8).
+//! A probe of the default symmetric gait (or `baseline`): plans it from the
+//! walking guess with the iteration table (`cont` adds time-step
+//! continuation). Environment: `PROBE_CONFIG=FILE.toml` reads a
+//! configuration, `PROBE_CURV=exact|obj|ad<threshold>` picks the curvature
+//! (default: adaptive), `PROBE_DETAIL=1` prints the solver's detailed log,
+//! `PROBE_GUESS=1` the guess's worst rows, `PROBE_TIME=1` times the
+//! derivative evaluations, `PROBE_SPARSE=1` checks the sparse Jacobian
+//! against central differences.
 use dircon::gait::*;
 use dircon::sqp::{SqpSettings, Verbosity};
 use dircon::transcription::*;
