@@ -3,7 +3,7 @@
 
 use super::blocks::{Block, BlockKind, YDims};
 use super::error::TranscriptionError as E;
-use super::layout::{ForceSlot, Layout};
+use super::layout::{ForceSlot, KnotVars, Layout};
 use super::objective::{EffortTerm, Objective, SquaredTerm};
 use super::point::PointEval;
 use super::spec::{Anchor, DirconSpec, Var};
@@ -489,40 +489,19 @@ impl Dircon {
                     knot,
                 })
         };
-        let check = |i: usize, n: usize| {
-            if i < n {
-                Ok(())
-            } else {
-                Err(E::Invalid(format!(
-                    "{var:?}: index {i} out of range (size {n})"
-                )))
+        // A knot's variable: its block's start plus the checked index.
+        let at = |mode: usize, k: usize, index: usize, n: usize, start: fn(&KnotVars) -> usize| {
+            if index >= n {
+                return Err(E::Invalid(format!(
+                    "{var:?}: index {index} out of range (size {n})"
+                )));
             }
+            Ok(start(knot(mode, k)?) + index)
         };
         Ok(match var {
-            Var::Q {
-                mode,
-                knot: k,
-                index,
-            } => {
-                check(*index, l.nv)?;
-                knot(*mode, *k)?.q + index
-            }
-            Var::V {
-                mode,
-                knot: k,
-                index,
-            } => {
-                check(*index, l.nv)?;
-                knot(*mode, *k)?.v + index
-            }
-            Var::U {
-                mode,
-                knot: k,
-                index,
-            } => {
-                check(*index, l.nu)?;
-                knot(*mode, *k)?.u + index
-            }
+            Var::Q { mode, knot, index } => at(*mode, *knot, *index, l.nv, |kv| kv.q)?,
+            Var::V { mode, knot, index } => at(*mode, *knot, *index, l.nv, |kv| kv.v)?,
+            Var::U { mode, knot, index } => at(*mode, *knot, *index, l.nu, |kv| kv.u)?,
             Var::H { mode } => *l.h.get(*mode).ok_or_else(|| E::NoSuchKnot {
                 what: "time step".into(),
                 mode: *mode,
