@@ -106,8 +106,13 @@ impl<T: Scalar> PointEval<T> {
             &self.model_no_gravity
         };
         rnea_derivatives(model, &mut self.data, q, v, a, None)?;
+        // Once per point: a heel carries two force components.
+        let mut seen: Vec<usize> = Vec::with_capacity(4);
         for p in forces.iter().chain(gamma).map(|f| f.point) {
-            point_jacobian(model, &self.data, &mut self.points[p])?;
+            if !seen.contains(&p) {
+                seen.push(p);
+                point_jacobian(model, &self.data, &mut self.points[p])?;
+            }
         }
         self.dynamics.copy_from(&self.data.tau);
         self.d_dynamics_dq.copy_from(&self.data.dtau_dq);
