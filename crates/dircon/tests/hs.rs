@@ -6,8 +6,9 @@
 //! Kinds covered: bounds only (1, 2, 3, 4, 5, 38, 45), equalities only
 //! (6, 7, 8, 9, 26, 27, 28, 39, 40, 48, 51, 52, 61, 77, 78, 79),
 //! inequalities only (10, 11, 12, 22, 29, 43, 100, 108, 113), mixed
-//! (14, 15, 21, 23, 35, 65, 71, 76), degenerate (13: LICQ fails at the
-//! solution, no KKT point exists), and an inconsistent linearisation at the
+//! (14, 15, 21, 23, 35, 65, 71, 76), degenerate (32: strict
+//! complementarity fails, a bound is active with a zero multiplier; 13:
+//! LICQ fails at the solution and no KKT point exists), and an inconsistent linearisation at the
 //! start (61: at x0 = 0 the two linearised equalities ask 3 d1 = 7 and
 //! 4 d1 = 11).  The optimal values were checked independently (SciPy SLSQP
 //! from the same and perturbed starts) before being written here.
@@ -113,6 +114,12 @@ fn hs(id: u32) -> Hs {
         27 => (vec![2.0, 2.0, 2.0], free(3), eqs(1), 0.04),
         28 => (vec![-4.0, 1.0, 1.0], free(3), eqs(1), 0.0),
         29 => (vec![1.0, 1.0, 1.0], free(3), geqs(1), -16.0 * s2),
+        32 => (
+            vec![0.1, 0.7, 0.2],
+            (vec![0.0; 3], vec![INF; 3]),
+            (vec![0.0, 0.0], vec![INF, 0.0]),
+            1.0,
+        ),
         35 => (
             vec![0.5; 3],
             (vec![0.0; 3], vec![INF; 3]),
@@ -239,6 +246,7 @@ impl DenseProblem for Hs {
             27 => sq(x[0] - 1.0) * 0.01 + sq(x[1] - sq(x[0])),
             28 => sq(x[0] + x[1]) + sq(x[1] + x[2]),
             29 => -(x[0] * x[1] * x[2]),
+            32 => sq(x[0] + x[1] * 3.0 + x[2]) + sq(x[0] - x[1]) * 4.0,
             35 => {
                 -(x[0] * 8.0) - x[1] * 6.0 - x[2] * 4.0
                     + sq(x[0]) * 2.0
@@ -357,6 +365,10 @@ impl DenseProblem for Hs {
             27 => vec![x[0] + sq(x[2]) + 1.0],
             28 => vec![x[0] + x[1] * 2.0 + x[2] * 3.0 - 1.0],
             29 => vec![-sq(x[0]) - sq(x[1]) * 2.0 - sq(x[2]) * 4.0 + 48.0],
+            32 => vec![
+                x[1] * 6.0 + x[2] * 4.0 - x[0].powi(3) - 3.0,
+                -x[0] - x[1] - x[2] + 1.0,
+            ],
             35 => vec![-x[0] - x[1] - x[2] * 2.0 + 3.0],
             39 => vec![x[1] - x[0].powi(3) - sq(x[2]), sq(x[0]) - x[1] - sq(x[3])],
             40 => vec![
@@ -534,6 +546,24 @@ fn hs061_inconsistent_linearisation_at_start() {
     );
 }
 
+/// HS32: at the minimiser (0, 0, 1) the bounds x1 >= 0 and x2 >= 0 and the
+/// equality are active, and the gradient (2, 6, 2) is 2 (1, 1, 1) + 4 e2:
+/// the bound on x1 is active with a zero multiplier (strict
+/// complementarity fails), the kind of degeneracy where active-set
+/// decisions flip between iterations.  It must still converge to 1e-6, with
+/// x1 at its bound and its multiplier near zero.
+#[test]
+fn hs032_degenerate_weakly_active_bound() {
+    let sol = check(32);
+    assert!(sol.z[0].abs() <= 1e-6, "x1 = {:e}", sol.z[0]);
+    assert!((sol.z[2] - 1.0).abs() <= 1e-6, "x3 = {}", sol.z[2]);
+    let (mu1, mu2) = (sol.bound_multipliers[0], sol.bound_multipliers[1]);
+    assert!(
+        mu1.abs() <= 1e-5 && (mu2.abs() - 4.0).abs() <= 1e-4,
+        "bound multipliers {mu1:e}, {mu2}"
+    );
+}
+
 /// HS13: the minimiser (1, 0) is a cusp where LICQ fails and no KKT
 /// multipliers exist, so no KKT-based test can be met near it, and 1e-6 in
 /// the objective is out of reach (it would need x1 within 5e-7 of 1, with
@@ -578,7 +608,7 @@ fn hs013_degenerate() {
 #[test]
 fn l1_merit_globalisation_solves_the_problems_too() {
     for id in [
-        6, 7, 14, 21, 27, 35, 39, 40, 43, 61, 65, 71, 76, 77, 100, 108, 113,
+        6, 7, 14, 21, 27, 32, 35, 39, 40, 43, 61, 65, 71, 76, 77, 100, 108, 113,
     ] {
         let settings = SqpSettings {
             globalization: Globalization::L1Merit,
