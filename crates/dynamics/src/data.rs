@@ -2,7 +2,7 @@
 //! overwritten by every call so that no algorithm allocates.
 
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion, Scalar, Se3};
+use crate::spatial::{Force, InertiaAtOrigin, Motion, Scalar, Se3};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
 /// Per-call results and scratch space, sized for one model.
@@ -27,8 +27,11 @@ pub struct Data<T> {
     pub ddq: DVector<T>,
     /// The joint-space mass matrix (CRBA), both triangles filled.
     pub mass_matrix: DMatrix<T>,
-    /// Composite rigid-body inertias (CRBA).
-    pub composite: Vec<Inertia<T>>,
+    /// Composite rigid-body inertias in the world frame (CRBA).
+    pub composite: Vec<InertiaAtOrigin<T>>,
+    /// Motion-subspace columns in the world frame, per velocity
+    /// coordinate (CRBA).
+    pub world_subspace: Vec<Motion<T>>,
     /// Articulated inertias and bias forces (ABA).
     pub(crate) ia: Vec<Matrix6<T>>,
     pub(crate) pa: Vec<Vector6<T>>,
@@ -82,7 +85,8 @@ impl<T: Scalar> Data<T> {
             tau: DVector::zeros(model.nv),
             ddq: DVector::zeros(model.nv),
             mass_matrix: DMatrix::zeros(model.nv, model.nv),
-            composite: vec![Inertia::zero(); n],
+            composite: vec![InertiaAtOrigin::zero(); n],
+            world_subspace: vec![Motion::zero(); model.nv],
             ia: vec![Matrix6::zeros(); n],
             pa: vec![Vector6::zeros(); n],
             u_cols: vec![Matrix6::zeros(); n],

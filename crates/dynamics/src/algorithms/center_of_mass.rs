@@ -1,6 +1,5 @@
 //! The centre of mass of the whole robot, its velocity and its Jacobian.
 
-use super::crba::unit_motion;
 use super::kinematics::{placements, propagate_motion};
 use crate::data::Data;
 use crate::error::Result;
@@ -55,7 +54,7 @@ pub fn jacobian_center_of_mass<'d, T: Scalar>(
         while let Some(a) = k {
             let ja = &model.joints[a];
             for col in 0..ja.kind.nv() {
-                let s = ja.kind.axis_motion().unwrap_or_else(|| unit_motion(col));
+                let s = ja.kind.subspace_column(col);
                 let o_s = data.o_m_i[a].act_motion(&s);
                 let lin = (o_s.linear + o_s.angular.cross(&c)) * w;
                 for r in 0..3 {

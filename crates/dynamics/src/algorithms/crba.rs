@@ -1,11 +1,18 @@
 //! The composite rigid-body algorithm for the joint-space mass matrix.
+//!
+//! Written in the world frame, as Pinocchio's default: every body inertia
+//! and every motion-subspace column is expressed once in world
+//! coordinates, the subtree sums are then plain sums, and each entry
+//! `M[a, c] = S_a . (Y_c S_c)` is one dot product, where the local-frame
+//! form carries each column's force up the tree one transform per
+//! ancestor.
 
 use super::kinematics::placements;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::{Motion, Scalar};
-use nalgebra::{DMatrix, Vector6};
+use crate::spatial::{InertiaAtOrigin, Scalar};
+use nalgebra::DMatrix;
 
 /// The mass matrix `M(q)`, symmetric, both triangles filled.
 pub fn crba<'d, T: Scalar>(
@@ -16,43 +23,46 @@ pub fn crba<'d, T: Scalar>(
     model.check_q(q)?;
     placements(model, data, q);
     for (i, j) in model.joints.iter().enumerate() {
-        data.composite[i] = j.inertia;
-    }
-    data.mass_matrix.fill(T::zero());
-    for (i, j) in model.joints.iter().enumerate().rev() {
+        let o = &data.o_m_i[i];
+        data.composite[i] = InertiaAtOrigin::from_body(&j.inertia, o);
         for k in 0..j.kind.nv() {
-            let s = j.kind.axis_motion().unwrap_or_else(|| unit_motion(k));
-            let col = j.idx_v + k;
-            let mut f = data.composite[i].apply(&s);
-            let mut anc = i;
-            loop {
-                let ja = &model.joints[anc];
-                let mut block = [T::zero(); 6];
-                ja.kind.project(&f, &mut block);
-                for (r, value) in block.iter().take(ja.kind.nv()).enumerate() {
-                    data.mass_matrix[(ja.idx_v + r, col)] = *value;
-                    data.mass_matrix[(col, ja.idx_v + r)] = *value;
+            data.world_subspace[j.idx_v + k] = o.act_motion(&j.kind.subspace_column(k));
+        }
+    }
+    for (i, j) in model.joints.iter().enumerate().rev() {
+        if let Some(p) = j.parent {
+            let child = data.composite[i];
+            data.composite[p] += child;
+        }
+    }
+    let nv = model.nv;
+    let m = data.mass_matrix.as_mut_slice();
+    m.fill(T::zero());
+    // Upper triangle, one column at a time (ancestors come first in the
+    // velocity order, so every row written is at most `col`), in the
+    // column-major storage directly: 2-D indexing costs two bound checks
+    // a write.
+    for (i, j) in model.joints.iter().enumerate() {
+        for col in j.idx_v..j.idx_v + j.kind.nv() {
+            let f = data.composite[i].apply(&data.world_subspace[col]);
+            let column = &mut m[col * nv..(col + 1) * nv];
+            for row in j.idx_v..=col {
+                column[row] = data.world_subspace[row].dot(&f);
+            }
+            let mut anc = j.parent;
+            while let Some(a) = anc {
+                let ja = &model.joints[a];
+                for row in ja.idx_v..ja.idx_v + ja.kind.nv() {
+                    column[row] = data.world_subspace[row].dot(&f);
                 }
-                match ja.parent {
-                    Some(p) => {
-                        f = data.li_m_i[anc].act_force(&f);
-                        anc = p;
-                    }
-                    None => break,
-                }
+                anc = ja.parent;
             }
         }
-        if let Some(p) = j.parent {
-            let moved = data.li_m_i[i].act_inertia(&data.composite[i]);
-            data.composite[p] = data.composite[p] + moved;
+    }
+    for col in 0..nv {
+        for row in 0..col {
+            m[row * nv + col] = m[col * nv + row];
         }
     }
     Ok(&data.mass_matrix)
-}
-
-/// The k-th unit motion (a column of a free flyer's motion subspace).
-pub(crate) fn unit_motion<T: Scalar>(k: usize) -> Motion<T> {
-    let mut e = Vector6::zeros();
-    e[k] = T::one();
-    Motion::from_vector(&e)
 }

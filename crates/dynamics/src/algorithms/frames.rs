@@ -4,7 +4,6 @@
 //! it: at the frame's origin, in the world's orientation, which is what a
 //! contact constraint `phi(q) = 0, J v = 0, J a + Jdot v = 0` needs.
 
-use super::crba::unit_motion;
 use super::kinematics::placements;
 use crate::data::Data;
 use crate::error::{DynamicsError, Result};
@@ -97,7 +96,7 @@ pub fn frame_jacobian<'d, T: Scalar>(
     while let Some(k) = joint {
         let jk = &model.joints[k];
         for c in 0..jk.kind.nv() {
-            let s = jk.kind.axis_motion().unwrap_or_else(|| unit_motion(c));
+            let s = jk.kind.subspace_column(c);
             let o_s = data.o_m_i[k].act_motion(&s);
             let lin = o_s.linear + o_s.angular.cross(&p);
             let col = jk.idx_v + c;

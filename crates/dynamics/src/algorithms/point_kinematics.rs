@@ -20,7 +20,6 @@
 //! root), where coordinates commute; that is what the planner uses. Being
 //! generic over the scalar, dual numbers differentiate it once more.
 
-use super::crba::unit_motion;
 use crate::data::Data;
 use crate::error::{DynamicsError, Result};
 use crate::model::{JointKind, Model};
@@ -130,7 +129,7 @@ pub fn point_jacobian<T: Scalar>(
     let l = pk.chain.len();
     for c in 0..l {
         let jj = &model.joints[pk.chain_joint[c]];
-        let s = jj.kind.axis_motion().unwrap_or_else(|| unit_motion(0));
+        let s = jj.kind.subspace_column(0);
         let o_s = data.o_m_i[pk.chain_joint[c]].act_motion(&s);
         pk.ang[c] = o_s.angular;
         pk.lin[c] = o_s.linear + o_s.angular.cross(&p);

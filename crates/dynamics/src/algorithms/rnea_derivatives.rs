@@ -20,7 +20,6 @@
 //! one RNEA. The code is generic over the scalar like the rest of the
 //! crate, so dual numbers differentiate it once more.
 
-use super::crba::unit_motion;
 use super::kinematics::{placements, propagate_motion};
 use crate::data::Data;
 use crate::error::{DynamicsError, Result};
@@ -122,7 +121,7 @@ pub fn rnea_derivatives<T: Scalar>(
         d.b[i] = b_matrix(&ov, &oim, &h);
         d.f[i] = f;
         for c in 0..j.kind.nv() {
-            let s = j.kind.axis_motion().unwrap_or_else(|| unit_motion(c));
+            let s = j.kind.subspace_column(c);
             d.s[j.idx_v + c] = o.act_motion(&s);
         }
     }

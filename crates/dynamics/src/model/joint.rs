@@ -45,6 +45,17 @@ impl<T: Scalar> JointKind<T> {
         }
     }
 
+    /// Column `k` of the motion subspace `S` in the child's frame (a free
+    /// flyer's columns are the unit motions).
+    #[inline]
+    pub fn subspace_column(&self, k: usize) -> Motion<T> {
+        self.axis_motion().unwrap_or_else(|| {
+            let mut e = nalgebra::Vector6::zeros();
+            e[k] = T::one();
+            Motion::from_vector(&e)
+        })
+    }
+
     /// The joint's own placement `M_J(q)` (child relative to the joint origin).
     #[inline]
     pub fn transform(&self, q: &[T]) -> Se3<T> {

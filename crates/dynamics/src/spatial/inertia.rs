@@ -1,8 +1,8 @@
 //! Rigid-body spatial inertias.
 
-use super::{Force, Motion, Scalar, skew};
+use super::{Force, Motion, Scalar, Se3, skew};
 use nalgebra::{Matrix3, Matrix6, Vector3};
-use std::ops::Add;
+use std::ops::{Add, AddAssign};
 
 /// A body's inertia: mass, centre of mass and rotational inertia about the
 /// centre of mass, all in the body's frame.
@@ -45,6 +45,78 @@ impl<T: Scalar> Inertia<T> {
         out.fixed_view_mut::<3, 3>(3, 3)
             .copy_from(&(self.rotational - c * c * m));
         out
+    }
+}
+
+/// An inertia about its frame's origin: mass, first moment `m c` and the
+/// rotational inertia about the origin (not the centre of mass). Why a
+/// second form: bodies expressed in one frame then add entry by entry,
+/// which is what the world-frame CRBA's subtree sums need; [`Inertia`]'s
+/// sum must find the joint centre of mass first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InertiaAtOrigin<T> {
+    pub mass: T,
+    pub first_moment: Vector3<T>,
+    pub rotational: Matrix3<T>,
+}
+
+impl<T: Scalar> InertiaAtOrigin<T> {
+    pub fn zero() -> Self {
+        Self {
+            mass: T::zero(),
+            first_moment: Vector3::zeros(),
+            rotational: Matrix3::zeros(),
+        }
+    }
+
+    /// The body `inertia` (in frame `b`) in frame `a`, given `a_m_b`.
+    #[inline]
+    pub fn from_body(inertia: &Inertia<T>, a_m_b: &Se3<T>) -> Self {
+        let r = &a_m_b.rotation;
+        let c = r * inertia.com + a_m_b.translation;
+        let m = inertia.mass;
+        let rotated = r * inertia.rotational * r.transpose();
+        // Parallel axes: I_o = I_c + m (|c|^2 1 - c c^T), entry by entry
+        // (nalgebra's matrix sums and scalings go through iterators).
+        let shift = c.norm_squared() * m;
+        let rotational = Matrix3::from_fn(|a, b| {
+            let diagonal = if a == b { shift } else { T::zero() };
+            rotated[(a, b)] - c[a] * c[b] * m + diagonal
+        });
+        Self {
+            mass: m,
+            first_moment: c * m,
+            rotational,
+        }
+    }
+
+    /// The spatial momentum of the body moving with twist `v` (both about
+    /// the origin): `[m v - h x w; I_o w + h x v]`.
+    #[inline]
+    pub fn apply(&self, v: &Motion<T>) -> Force<T> {
+        let h = &self.first_moment;
+        Force::new(
+            v.linear * self.mass - h.cross(&v.angular),
+            self.rotational * v.angular + h.cross(&v.linear),
+        )
+    }
+}
+
+impl<T: Scalar> AddAssign for InertiaAtOrigin<T> {
+    #[inline]
+    fn add_assign(&mut self, o: Self) {
+        self.mass += o.mass;
+        for k in 0..3 {
+            self.first_moment[k] += o.first_moment[k];
+        }
+        for (a, b) in self
+            .rotational
+            .as_mut_slice()
+            .iter_mut()
+            .zip(o.rotational.as_slice())
+        {
+            *a += *b;
+        }
     }
 }
 

@@ -12,7 +12,7 @@ mod motion;
 mod se3;
 
 pub use force::Force;
-pub use inertia::Inertia;
+pub use inertia::{Inertia, InertiaAtOrigin};
 pub use motion::Motion;
 pub use se3::Se3;
 

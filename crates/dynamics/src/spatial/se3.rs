@@ -30,9 +30,13 @@ impl<T: Scalar> Se3<T> {
 
     /// The rotation by `angle` about the unit `axis` (Rodrigues' formula).
     pub fn from_axis_angle(axis: &Vector3<T>, angle: T) -> Self {
-        let k = skew(axis);
+        // Rodrigues in the form c I + s [a]x + (1 - c) a a^T, which needs
+        // no 3x3 product ([a]x^2 = a a^T - I for a unit axis).
         let (s, c) = angle.sin_cos();
-        let r = Matrix3::identity() + k * s + k * k * (T::one() - c);
+        let mut r = skew(axis) * s + axis * axis.transpose() * (T::one() - c);
+        for k in 0..3 {
+            r[(k, k)] += c;
+        }
         Self::new(r, Vector3::zeros())
     }
 
