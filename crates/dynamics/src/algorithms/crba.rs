@@ -46,14 +46,22 @@ pub fn crba<'d, T: Scalar>(
         for col in j.idx_v..j.idx_v + j.kind.nv() {
             let f = data.composite[i].apply(&data.world_subspace[col]);
             let column = &mut m[col * nv..(col + 1) * nv];
-            for row in j.idx_v..=col {
-                column[row] = data.world_subspace[row].dot(&f);
+            let own = j.idx_v..col + 1;
+            for (entry, s) in column[own.clone()]
+                .iter_mut()
+                .zip(&data.world_subspace[own])
+            {
+                *entry = s.dot(&f);
             }
             let mut anc = j.parent;
             while let Some(a) = anc {
                 let ja = &model.joints[a];
-                for row in ja.idx_v..ja.idx_v + ja.kind.nv() {
-                    column[row] = data.world_subspace[row].dot(&f);
+                let rows = ja.idx_v..ja.idx_v + ja.kind.nv();
+                for (entry, s) in column[rows.clone()]
+                    .iter_mut()
+                    .zip(&data.world_subspace[rows])
+                {
+                    *entry = s.dot(&f);
                 }
                 anc = ja.parent;
             }
