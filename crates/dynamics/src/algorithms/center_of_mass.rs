@@ -54,8 +54,7 @@ pub fn jacobian_center_of_mass<'d, T: Scalar>(
         while let Some(a) = k {
             let ja = &model.joints[a];
             for col in 0..ja.kind.nv() {
-                let s = ja.kind.subspace_column(col);
-                let o_s = data.o_m_i[a].act_motion(&s);
+                let o_s = ja.kind.subspace_column_through(col, &data.o_m_i[a]);
                 let lin = (o_s.linear + o_s.angular.cross(&c)) * w;
                 for r in 0..3 {
                     data.jacobian_com[(r, ja.idx_v + col)] += lin[r];

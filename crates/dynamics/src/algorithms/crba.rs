@@ -26,7 +26,7 @@ pub fn crba<'d, T: Scalar>(
         let o = &data.o_m_i[i];
         data.composite[i] = InertiaAtOrigin::from_body(&j.inertia, o);
         for k in 0..j.kind.nv() {
-            data.world_subspace[j.idx_v + k] = o.act_motion(&j.kind.subspace_column(k));
+            data.world_subspace[j.idx_v + k] = j.kind.subspace_column_through(k, o);
         }
     }
     for (i, j) in model.joints.iter().enumerate().rev() {
@@ -67,10 +67,6 @@ pub fn crba<'d, T: Scalar>(
             }
         }
     }
-    for col in 0..nv {
-        for row in 0..col {
-            m[row * nv + col] = m[col * nv + row];
-        }
-    }
+    data.mass_matrix.fill_lower_triangle_with_upper_triangle();
     Ok(&data.mass_matrix)
 }

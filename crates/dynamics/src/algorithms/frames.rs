@@ -96,8 +96,7 @@ pub fn frame_jacobian<'d, T: Scalar>(
     while let Some(k) = joint {
         let jk = &model.joints[k];
         for c in 0..jk.kind.nv() {
-            let s = jk.kind.subspace_column(c);
-            let o_s = data.o_m_i[k].act_motion(&s);
+            let o_s = jk.kind.subspace_column_through(c, &data.o_m_i[k]);
             let lin = o_s.linear + o_s.angular.cross(&p);
             let col = jk.idx_v + c;
             for r in 0..3 {

@@ -32,7 +32,7 @@ pub fn forward_kinematics_va<T: Scalar>(
 
 pub(crate) fn placements<T: Scalar>(model: &Model<T>, data: &mut Data<T>, q: &[T]) {
     for (i, j) in model.joints.iter().enumerate() {
-        let m = j.placement * j.kind.transform(&q[j.idx_q..]);
+        let m = j.kind.placed_transform(&j.placement, &q[j.idx_q..]);
         data.li_m_i[i] = m;
         data.o_m_i[i] = match j.parent {
             Some(p) => data.o_m_i[p] * m,

@@ -129,8 +129,9 @@ pub fn point_jacobian<T: Scalar>(
     let l = pk.chain.len();
     for c in 0..l {
         let jj = &model.joints[pk.chain_joint[c]];
-        let s = jj.kind.subspace_column(0);
-        let o_s = data.o_m_i[pk.chain_joint[c]].act_motion(&s);
+        let o_s = jj
+            .kind
+            .subspace_column_through(0, &data.o_m_i[pk.chain_joint[c]]);
         pk.ang[c] = o_s.angular;
         pk.lin[c] = o_s.linear + o_s.angular.cross(&p);
     }

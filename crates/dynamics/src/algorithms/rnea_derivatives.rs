@@ -121,8 +121,7 @@ pub fn rnea_derivatives<T: Scalar>(
         d.b[i] = b_matrix(&ov, &oim, &h);
         d.f[i] = f;
         for c in 0..j.kind.nv() {
-            let s = j.kind.subspace_column(c);
-            d.s[j.idx_v + c] = o.act_motion(&s);
+            d.s[j.idx_v + c] = j.kind.subspace_column_through(c, o);
         }
     }
     for (i, j) in model.joints.iter().enumerate().rev() {

@@ -56,6 +56,44 @@ impl<T: Scalar> JointKind<T> {
         })
     }
 
+    /// Column `k` of `S` expressed through `placement` (`placement.act(S_k)`),
+    /// skipping the products with the column's zero half: a revolute axis
+    /// has no linear part, a free flyer's columns are unit vectors. The
+    /// result is the same to the last bit (the skipped terms are exact
+    /// zeros), at a third of the cost.
+    #[inline]
+    pub fn subspace_column_through(&self, k: usize, placement: &Se3<T>) -> Motion<T> {
+        let r = &placement.rotation;
+        let p = &placement.translation;
+        match self {
+            Self::Revolute { axis } => {
+                let w = r * axis;
+                Motion::new(p.cross(&w), w)
+            }
+            Self::Prismatic { axis } => Motion::new(r * axis, Vector3::zeros()),
+            Self::FreeFlyer if k < 3 => Motion::new(r.column(k).into_owned(), Vector3::zeros()),
+            Self::FreeFlyer => {
+                let w: Vector3<T> = r.column(k - 3).into_owned();
+                Motion::new(p.cross(&w), w)
+            }
+        }
+    }
+
+    /// `placement * M_J(q)`: a revolute joint's `M_J` has no translation, so
+    /// the product keeps `placement`'s translation as it is (bit for bit
+    /// what the full product gives, as `R 0 + t = t`) and only the
+    /// rotations are multiplied.
+    #[inline]
+    pub fn placed_transform(&self, placement: &Se3<T>, q: &[T]) -> Se3<T> {
+        match self {
+            Self::Revolute { axis } => {
+                let joint = Se3::from_axis_angle(axis, q[0]);
+                Se3::new(placement.rotation * joint.rotation, placement.translation)
+            }
+            _ => *placement * self.transform(q),
+        }
+    }
+
     /// The joint's own placement `M_J(q)` (child relative to the joint origin).
     #[inline]
     pub fn transform(&self, q: &[T]) -> Se3<T> {

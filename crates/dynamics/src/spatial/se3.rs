@@ -30,13 +30,21 @@ impl<T: Scalar> Se3<T> {
 
     /// The rotation by `angle` about the unit `axis` (Rodrigues' formula).
     pub fn from_axis_angle(axis: &Vector3<T>, angle: T) -> Self {
-        // Rodrigues in the form c I + s [a]x + (1 - c) a a^T, which needs
-        // no 3x3 product ([a]x^2 = a a^T - I for a unit axis).
+        // I + s K + (1 - c) K^2, entry by entry in the order nalgebra's
+        // matrix expression evaluates it (bit for bit the same; the
+        // expression built temporaries through iterators). The cheaper
+        // c I + s K + (1 - c) a a^T rounds differently, and the default
+        // gait's solve ends within a factor of two of its 1e-6
+        // stationarity floor: that rounding moved it above (measured:
+        // converged in 33 iterations, then a QP failure after 65).
+        let k = skew(axis);
         let (s, c) = angle.sin_cos();
-        let mut r = skew(axis) * s + axis * axis.transpose() * (T::one() - c);
-        for k in 0..3 {
-            r[(k, k)] += c;
-        }
+        let t = T::one() - c;
+        let r = Matrix3::from_fn(|i, j| {
+            let kk = k[(i, 0)] * k[(0, j)] + k[(i, 1)] * k[(1, j)] + k[(i, 2)] * k[(2, j)];
+            let identity = if i == j { T::one() } else { T::zero() };
+            (identity + k[(i, j)] * s) + kk * t
+        });
         Self::new(r, Vector3::zeros())
     }
 
