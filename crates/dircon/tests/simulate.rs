@@ -3,7 +3,8 @@
 //! falling, covers the planned distance within 20 % and steps alike with
 //! both legs (within 10 %); with the gains cut to a tenth and no
 //! feedforward it falls, exits 3 and says so.  Bad input is exit 2 with
-//! the file (and line) named.
+//! the file (and line) named.  The run's animation (`sim.gif`) is a GIF
+//! of the run's length with the robot drawn in every frame.
 
 use dircon::plan::{DEFAULT_URDF, PlanOptions, output, plan};
 use serde_json::Value;
@@ -73,6 +74,47 @@ fn the_planned_gait_walks_ten_cycles_evenly() {
     let written: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(written, s, "summary.json is what --json printed");
+    check_animation(&out.join("sim.gif"), f(&s, "simulated_s"));
+}
+
+/// Pixels of `colour` (within 40 a channel) in an RGBA frame.
+fn count(frame: &[u8], colour: viz::style::RGBColor) -> usize {
+    let c = [colour.0, colour.1, colour.2];
+    frame
+        .chunks_exact(4)
+        .filter(|p| (0..3).all(|k| (p[k] as i32 - c[k] as i32).abs() <= 40))
+        .count()
+}
+
+/// `sim.gif` decodes at viz's size with a frame every 40 ms over the
+/// `seconds` simulated, both legs and the plan's grey ghost drawn in every
+/// frame, and the robot seen to move.
+fn check_animation(path: &Path, seconds: f64) {
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut d = options.read_info(file).expect("sim.gif is a GIF");
+    assert_eq!((d.width() as u32, d.height() as u32), viz::ANIMATION_SIZE);
+    let mut frames = Vec::new();
+    while let Some(frame) = d.read_next_frame().expect("a GIF frame") {
+        frames.push(frame.buffer.to_vec());
+    }
+    let expected = (seconds * 1000.0 / viz::FRAME_MS as f64) as usize;
+    assert!(
+        frames.len().abs_diff(expected) <= 2 && frames.len() > 10,
+        "{} frames for {seconds} s",
+        frames.len()
+    );
+    for (k, frame) in frames.iter().enumerate() {
+        for c in [viz::style::LEFT, viz::style::RIGHT, viz::style::GUIDE] {
+            assert!(count(frame, c) > 150, "frame {k}: {c:?} not drawn");
+        }
+    }
+    assert_ne!(
+        frames[0],
+        frames[frames.len() / 2],
+        "the robot stands still"
+    );
 }
 
 #[test]

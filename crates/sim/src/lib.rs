@@ -5,7 +5,8 @@
 //! - [`track`]: offline tracking of a 100 Hz `trajectory.csv` for N
 //!   cycles, returning a [`Report`] (serde, for `summary.json`) and an
 //!   in-memory [`SimLog`] for plots, CSV and MCAP ([`mcap`]: the log in
-//!   the project's shared MCAP layout).
+//!   the project's shared MCAP layout); [`track_with_progress`] says how
+//!   far it is.
 //! - [`SimRobot`]: the stepping interface, one physics step at a time,
 //!   joints driven by PD set-points ([`SetPoint`]) or torques.
 //! - [`SharedRobot`] / [`JointHandle`]: the whole robot behind per-joint
@@ -48,5 +49,5 @@ pub use model::{BuildOptions, PhysicsModel};
 pub use report::Report;
 pub use robot::{BaseState, JointState, RobotOptions, SimRobot};
 pub use shared::{ActuatorMap, JointHandle, SharedRobot};
-pub use track::{TrackOutcome, planar_robot, robot_at_start, track};
+pub use track::{TrackOutcome, planar_robot, robot_at_start, track, track_with_progress};
 pub use trajectory::Trajectory;

@@ -83,6 +83,18 @@ pub fn robot_at_start(
 /// Tracks `trajectory` (one gait cycle, CONVENTIONS.md) on the robot of
 /// `urdf` for `config.cycles` cycles.
 pub fn track(urdf: &str, trajectory: &Trajectory, config: &SimConfig) -> Result<TrackOutcome> {
+    track_with_progress(urdf, trajectory, config, |_, _| {})
+}
+
+/// [`track`], calling `progress(done, total)` after each of the run's
+/// 100 Hz samples, so that a command line can show how far a long run
+/// is without this crate drawing anything.
+pub fn track_with_progress(
+    urdf: &str,
+    trajectory: &Trajectory,
+    config: &SimConfig,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<TrackOutcome> {
     let mut robot = planar_robot(urdf, config)?;
     let plan = Plan::new(&robot, trajectory, config)?;
     robot.set_state(&plan.q0, &plan.v0)?;
@@ -138,6 +150,7 @@ pub fn track(urdf: &str, trajectory: &Trajectory, config: &SimConfig) -> Result<
                 }
             }
         }
+        progress(k + 1, samples);
     }
 
     let cycle_time = trajectory.cycle_time();

@@ -54,24 +54,9 @@ const ROWS: [Row; 10] = [
     }),
 ];
 
-/// A bar over the comparison's stages on standard error, when the
-/// iteration tables are hidden (with them, they are the progress); hidden
-/// by itself when standard error is not a terminal.
-fn progress(args: &CompareArgs) -> indicatif::ProgressBar {
-    if !(args.inputs.quiet || args.json) {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(3);
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} ({elapsed})")
-    {
-        bar.set_style(style);
-    }
-    bar
-}
-
 pub fn run(args: CompareArgs) -> Result<(), Failure> {
-    let bar = progress(&args);
+    // With the iteration tables shown, they are the progress.
+    let bar = super::progress::bar(3, args.inputs.quiet || args.json);
     bar.set_message("planning the symmetric gait");
     let symmetric = args.inputs.plan(GaitKind::Symmetric, args.json)?;
     write(&symmetric, &args.out)?;

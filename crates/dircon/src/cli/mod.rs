@@ -3,7 +3,9 @@
 mod compare;
 mod model;
 mod plan;
+mod progress;
 mod simulate;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::fmt;
@@ -26,6 +28,8 @@ pub enum Command {
     Model(model::ModelArgs),
     /// Track a planned gait with PD drivers in the rapier3d physics engine.
     Simulate(simulate::SimulateArgs),
+    /// Plan one gait from many seeds and tabulate convergence and solve times.
+    Sweep(sweep::SweepArgs),
 }
 
 /// Why a command failed; each kind has its exit code.
@@ -66,5 +70,18 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Compare(args) => compare::run(args),
         Command::Model(args) => model::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Sweep(args) => sweep::run(args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    /// clap's own checks of the definitions (names, conflicts, defaults
+    /// that parse); `tests/cli_help.rs` checks the help as printed.
+    #[test]
+    fn the_command_line_is_well_formed() {
+        super::Cli::command().debug_assert();
     }
 }

@@ -26,7 +26,8 @@ pub struct ModelArgs {
     /// How the root link is attached to the world.
     #[arg(long, value_enum, default_value = "free")]
     pub root: Root,
-    /// Joints to lock, as NAME=VALUE (radians or metres), comma-separated.
+    /// Joints to lock, as NAME=VALUE (radians or metres), comma-separated
+    /// [default: none].
     #[arg(long, value_delimiter = ',')]
     pub lock: Vec<String>,
     /// Configuration, comma-separated (nq values) [default: neutral].

@@ -8,9 +8,10 @@ use dircon::plan::{PlanError, PlanOptions, PlannedGait, output, plan, visuals};
 use dircon::sqp::Verbosity;
 use std::path::{Path, PathBuf};
 
-/// What every planning command reads.
+/// The problem every planning command solves: the gait's and the robot's
+/// files and the solver's limits.
 #[derive(Args, Debug, Clone)]
-pub struct PlanInputs {
+pub struct Problem {
     /// The gait's TOML configuration [default: the built-in parameters of
     /// the paper's section 5.2].
     #[arg(long)]
@@ -18,15 +19,24 @@ pub struct PlanInputs {
     /// The robot's URDF [default: the built-in models/biped.urdf].
     #[arg(long)]
     pub urdf: Option<PathBuf>,
-    /// Start from the walking guess perturbed by this seed.
-    #[arg(long)]
-    pub seed: Option<u64>,
     /// SQP iteration limit.
     #[arg(long, default_value_t = 400)]
     pub max_iter: usize,
     /// Wall-clock limit of each solve, s.
     #[arg(long, default_value_t = 600.0)]
     pub time_limit: f64,
+}
+
+/// What `plan` and `compare` read: the problem, where to start and how
+/// much to print.
+#[derive(Args, Debug, Clone)]
+pub struct PlanInputs {
+    #[command(flatten)]
+    pub problem: Problem,
+    /// Start from the walking guess perturbed by this seed [default: none,
+    /// the walking guess itself].
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Hide the solver's iteration table.
     #[arg(long)]
     pub quiet: bool,
@@ -53,9 +63,15 @@ fn read(path: &Path, what: &str) -> Result<String, Failure> {
         .map_err(|e| Failure::BadInput(anyhow!("cannot read {what} {}: {e}", path.display())))
 }
 
-impl PlanInputs {
-    /// Reads the files and plans `kind`.
-    pub fn plan(&self, kind: GaitKind, json: bool) -> Result<PlannedGait, Failure> {
+impl Problem {
+    /// Reads the files and checks the limits: the URDF's text and the
+    /// options of one solve, which a caller may vary (the seed).
+    pub fn load(
+        &self,
+        kind: GaitKind,
+        seed: Option<u64>,
+        verbosity: Verbosity,
+    ) -> Result<(String, PlanOptions), Failure> {
         let config = match &self.config {
             Some(path) => GaitConfig::from_toml(&read(path, "configuration")?)
                 .map_err(|e| Failure::BadInput(anyhow!("{}: {e}", path.display())))?,
@@ -65,27 +81,43 @@ impl PlanInputs {
             Some(path) => read(path, "URDF")?,
             None => dircon::plan::DEFAULT_URDF.to_string(),
         };
-        let options = PlanOptions {
-            kind,
-            config,
-            seed: self.seed,
-            verbosity: if self.quiet || json {
-                Verbosity::Quiet
-            } else {
-                Verbosity::Iterations
-            },
-            time_limit: self.time_limit,
-            max_iter: self.max_iter,
-        };
-        if options.time_limit.is_nan() || options.time_limit <= 0.0 || options.max_iter == 0 {
+        if self.time_limit.is_nan() || self.time_limit <= 0.0 || self.max_iter == 0 {
             return Err(Failure::BadInput(anyhow!(
                 "--time-limit and --max-iter must be positive"
             )));
         }
-        plan(&urdf, &options).map_err(|e| match e {
-            PlanError::Solver(_) => Failure::Internal(e.into()),
-            _ => Failure::BadInput(e.into()),
-        })
+        let options = PlanOptions {
+            kind,
+            config,
+            seed,
+            verbosity,
+            time_limit: self.time_limit,
+            max_iter: self.max_iter,
+        };
+        Ok((urdf, options))
+    }
+}
+
+/// Plans; a plan that cannot be attempted is bad input, a solver failure
+/// a bug (one that does not converge is neither: its summary says so).
+pub fn solve(urdf: &str, options: &PlanOptions) -> Result<PlannedGait, Failure> {
+    plan(urdf, options).map_err(|e| match e {
+        PlanError::Solver(_) => Failure::Internal(e.into()),
+        _ => Failure::BadInput(e.into()),
+    })
+}
+
+impl PlanInputs {
+    /// Reads the files and plans `kind`, with the iteration table unless
+    /// `--quiet` or `json`.
+    pub fn plan(&self, kind: GaitKind, json: bool) -> Result<PlannedGait, Failure> {
+        let verbosity = if self.quiet || json {
+            Verbosity::Quiet
+        } else {
+            Verbosity::Iterations
+        };
+        let (urdf, options) = self.problem.load(kind, self.seed, verbosity)?;
+        solve(&urdf, &options)
     }
 }
 

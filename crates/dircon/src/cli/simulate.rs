@@ -3,8 +3,10 @@
 //! printed and written to `summary.json`; `--compare` simulates the
 //! symmetric and the baseline gait and prints section 5.4's comparison.
 //! Beside each summary: the run's MCAP log (`sim.mcap`, the topics of the
-//! runtime's logs) and planned against simulated joint positions
-//! (`plots/tracking.png`, the paper's Figure 6).
+//! runtime's logs), planned against simulated joint positions
+//! (`plots/tracking.png`, the paper's Figure 6) and the run animated over
+//! its plan (`sim.gif`).  A bar on standard error shows the cycles
+//! simulated unless `--quiet`.
 //!
 //! Exit codes: 2 for a missing or malformed trajectory, configuration or
 //! URDF (the message names the file and line), 3 when the robot fell (the
@@ -26,7 +28,8 @@ pub struct SimulateArgs {
     /// Gait cycles to play [default: the configuration's, 10].
     #[arg(long)]
     pub cycles: Option<usize>,
-    /// Where summary.json goes (with --compare: symmetric/ and baseline/).
+    /// Where summary.json, sim.mcap, sim.gif and plots/ go (with
+    /// --compare: in symmetric/ and baseline/).
     #[arg(long, default_value = "out/sim")]
     pub out: PathBuf,
     /// Simulation settings: crates/sim's TOML (step, gains per joint,
@@ -77,15 +80,30 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
         vec![("", &args.trajectory)]
     };
     let (mut reports, mut files) = (Vec::new(), Vec::new());
-    for (name, path) in &runs {
+    // On standard error, so it shows beside --json too.
+    let bar = super::progress::bar((runs.len() * config.cycles) as u64, !args.quiet);
+    for (i, (name, path)) in runs.iter().enumerate() {
         let trajectory = Trajectory::load(path).map_err(|e| bad_trajectory(e, path))?;
-        let outcome = sim::track(&urdf, &trajectory, &config).map_err(|e| sim_failure(e, path))?;
+        let gait = if name.is_empty() {
+            "the gait".into()
+        } else {
+            format!("the {name} gait")
+        };
+        bar.set_message(format!("cycles of {gait} simulated"));
+        let (before, cycle) = (i * config.cycles, trajectory.cycle_len().max(1));
+        let outcome = sim::track_with_progress(&urdf, &trajectory, &config, |done, _| {
+            bar.set_position((before + done / cycle) as u64)
+        })
+        .map_err(|e| sim_failure(e, path))?;
+        bar.set_position(((i + 1) * config.cycles) as u64);
+        bar.set_message(format!("writing the files of {gait}"));
         let summary = summary_json(&outcome.report, path, &config, &args)?;
         let dir = args.out.join(name);
         write_summary(&dir, &summary)?;
-        files.extend(write_log_and_plot(&dir, &urdf, path, &outcome)?);
+        files.extend(write_outputs(&dir, &urdf, name, path, &outcome)?);
         reports.push((*name, summary, outcome.report));
     }
+    bar.finish_and_clear();
     if args.json {
         let value = match reports.as_slice() {
             [(_, one, _)] => one.clone(),
@@ -183,12 +201,14 @@ fn write_summary(dir: &Path, summary: &serde_json::Value) -> Result<(), Failure>
         .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))
 }
 
-/// The run's MCAP log (`sim.mcap`, the runtime's topics) and the paper's
+/// The run's MCAP log (`sim.mcap`, the runtime's topics), the paper's
 /// Figure 6, planned against simulated joint positions
-/// (`plots/tracking.png`, `.svg`), beside its summary.
-fn write_log_and_plot(
+/// (`plots/tracking.png`, `.svg`), and the run animated over its plan's
+/// grey ghost (`sim.gif`), beside its summary.
+fn write_outputs(
     dir: &Path,
     urdf: &str,
+    name: &str,
     trajectory: &Path,
     outcome: &sim::TrackOutcome,
 ) -> Result<Vec<PathBuf>, Failure> {
@@ -209,6 +229,16 @@ fn write_log_and_plot(
     let mut files = vec![mcap];
     files.extend(
         viz::write_tracking_figure(&plan, &run, &plots).map_err(|e| internal("the plot", &e))?,
+    );
+    // The plan's joints: the run logs the locked hip joints too.
+    let robot = gaitlog::Robot::planar_for(urdf, &plan).map_err(|e| internal("sim.gif", &e))?;
+    let label = match name {
+        "" => "simulated".to_string(),
+        name => format!("{name}, simulated"),
+    };
+    files.push(
+        viz::write_run_animation(&label, &run, Some(&plan), &robot, &dir.join("sim.gif"))
+            .map_err(|e| internal("sim.gif", &e))?,
     );
     Ok(files)
 }

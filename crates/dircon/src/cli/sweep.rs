@@ -1,0 +1,218 @@
+//! `dircon sweep`: one gait planned from many seeds (the walking guess
+//! perturbed, as `dircon plan --seed N`), to see how robust and how fast
+//! the planner is: a table per seed, how many converged, the median and
+//! spread of the solve times, and all of it in `seeds.json`.
+//!
+//! Only the summaries are kept, no gait files: `dircon plan --seed N`
+//! writes those of a seed worth looking at.  Exit 3 when any seed did not
+//! converge (after the table and `seeds.json`), as for one plan, so that
+//! a script sees a planner that is not robust.
+
+use super::Failure;
+use super::plan::{Problem, solve};
+use anyhow::anyhow;
+use clap::Args;
+use dircon::gait::GaitKind;
+use dircon::plan::{PlanOptions, Summary};
+use dircon::sqp::Verbosity;
+use serde_json::{Value, json};
+use std::path::PathBuf;
+use std::str::FromStr;
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub problem: Problem,
+    /// The seeds: numbers and A-B ranges, comma-separated (`1-5,9`).
+    #[arg(long, default_value = "1-20")]
+    pub seeds: Seeds,
+    /// Plan the original-DIRCON gait instead of the symmetric one.
+    #[arg(long)]
+    pub baseline: bool,
+    /// Where seeds.json goes.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Print seeds.json on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Print nothing but errors and --json (no bar, no table).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The most seeds one sweep takes (each solve takes seconds).
+const MAX_SEEDS: u64 = 10_000;
+
+/// A list of distinct seeds, in the order given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Seeds(pub Vec<u64>);
+
+impl FromStr for Seeds {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        let number = |s: &str| {
+            s.trim()
+                .parse::<u64>()
+                .map_err(|_| format!("`{s}` is not a seed (a number >= 0)"))
+        };
+        let mut seeds = Vec::new();
+        for part in text.split(',') {
+            let (a, b) = match part.split_once('-') {
+                Some((a, b)) => (number(a)?, number(b)?),
+                None => (number(part)?, number(part)?),
+            };
+            if b < a || (b - a) >= MAX_SEEDS || seeds.len() as u64 + (b - a) >= MAX_SEEDS {
+                return Err(format!(
+                    "`{part}`: expected A-B with A <= B, at most {MAX_SEEDS} seeds in all"
+                ));
+            }
+            for seed in a..=b {
+                if seeds.contains(&seed) {
+                    return Err(format!("seed {seed} is given twice"));
+                }
+                seeds.push(seed);
+            }
+        }
+        Ok(Seeds(seeds))
+    }
+}
+
+/// Median, least and largest of `v` (not empty).
+fn spread(v: &[f64]) -> (f64, f64, f64) {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let median = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    };
+    (median, v[0], v[n - 1])
+}
+
+/// `seeds.json`: each seed's summary (the keys of summary.json) with its
+/// seed, and the totals.
+fn report(gait: &str, runs: &[(u64, Summary)]) -> Result<Value, Failure> {
+    let mut seeds = Vec::new();
+    for (seed, summary) in runs {
+        let mut v = serde_json::to_value(summary).map_err(|e| Failure::Internal(e.into()))?;
+        if let Some(map) = v.as_object_mut() {
+            map.insert("seed".into(), (*seed).into());
+        }
+        seeds.push(v);
+    }
+    let times: Vec<f64> = runs.iter().map(|(_, s)| s.solve_seconds).collect();
+    let (median, min, max) = spread(&times);
+    let failed: Vec<u64> = runs
+        .iter()
+        .filter(|(_, s)| !s.converged)
+        .map(|(seed, _)| *seed)
+        .collect();
+    Ok(json!({
+        "gait": gait,
+        "count": runs.len(),
+        "converged": runs.len() - failed.len(),
+        "failed_seeds": failed,
+        "solve_seconds": { "median": median, "min": min, "max": max },
+        "seeds": seeds,
+    }))
+}
+
+fn table(report: &Value, runs: &[(u64, Summary)]) -> String {
+    let mut s = format!(
+        "{:>6}  {:<9}  {:<16}  {:>10}  {:>9}  {:>12}  {:>13}\n",
+        "seed", "converged", "status", "iterations", "seconds", "objective", "max violation"
+    );
+    for (seed, r) in runs {
+        s += &format!(
+            "{seed:>6}  {:<9}  {:<16}  {:>10}  {:>9.3}  {:>12.5e}  {:>13.2e}\n",
+            if r.converged { "yes" } else { "no" },
+            r.status,
+            r.iterations,
+            r.solve_seconds,
+            r.objective,
+            r.max_violation
+        );
+    }
+    let t = &report["solve_seconds"];
+    let f = |k: &str| t[k].as_f64().unwrap_or(f64::NAN);
+    s += &format!(
+        "{} of {} converged; solve time median {:.3} s, min {:.3} s, max {:.3} s\n",
+        report["converged"],
+        report["count"],
+        f("median"),
+        f("min"),
+        f("max")
+    );
+    s
+}
+
+pub fn run(args: SweepArgs) -> Result<(), Failure> {
+    let (kind, gait) = match args.baseline {
+        true => (GaitKind::Baseline, "baseline"),
+        false => (GaitKind::Symmetric, "symmetric"),
+    };
+    // Iteration tables of many solves would bury the table: the bar is
+    // the progress.
+    let (urdf, options) = args.problem.load(kind, None, Verbosity::Quiet)?;
+    let bar = super::progress::bar(args.seeds.0.len() as u64, !args.quiet);
+    let (mut runs, mut converged) = (Vec::new(), 0);
+    for &seed in &args.seeds.0 {
+        bar.set_message(format!(
+            "planning seed {seed} ({converged} converged so far)"
+        ));
+        let seeded = PlanOptions {
+            seed: Some(seed),
+            ..options.clone()
+        };
+        let summary = solve(&urdf, &seeded)?.summary;
+        converged += summary.converged as usize;
+        runs.push((seed, summary));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let report = report(gait, &runs)?;
+    let path = args.out.join("seeds.json");
+    let text = format!("{report:#}");
+    std::fs::create_dir_all(&args.out)
+        .and_then(|()| std::fs::write(&path, format!("{text}\n")))
+        .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))?;
+    if args.json {
+        println!("{text}");
+    } else if !args.quiet {
+        print!("{}", table(&report, &runs));
+        println!("  wrote {}", path.display());
+    }
+    let failed = &report["failed_seeds"];
+    match failed.as_array().map_or(0, Vec::len) {
+        0 => Ok(()),
+        n => Err(Failure::NotConverged(anyhow!(
+            "{n} of {} seeds did not converge: {failed} (see {})",
+            runs.len(),
+            path.display()
+        ))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_are_numbers_and_ranges() {
+        let s = |t: &str| t.parse::<Seeds>().map(|s| s.0);
+        assert_eq!(s("1-3,9"), Ok(vec![1, 2, 3, 9]));
+        assert_eq!(s("7"), Ok(vec![7]));
+        assert_eq!(s(" 4 - 5 "), Ok(vec![4, 5]));
+        for bad in ["", "3-1", "a", "1-", "1,1", "1-3,2", "0-10000", "-1"] {
+            assert!(s(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn the_spread_is_median_min_max() {
+        assert_eq!(spread(&[3.0, 1.0, 2.0]), (2.0, 1.0, 3.0));
+        assert_eq!(spread(&[4.0, 1.0, 2.0, 3.0]), (2.5, 1.0, 4.0));
+    }
+}
