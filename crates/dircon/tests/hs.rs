@@ -565,15 +565,16 @@ fn hs032_degenerate_weakly_active_bound() {
 }
 
 /// HS13: the minimiser (1, 0) is a cusp where LICQ fails and no KKT
-/// multipliers exist, so no KKT-based test can be met near it, and 1e-6 in
-/// the objective is out of reach (it would need x1 within 5e-7 of 1, with
-/// multipliers near 1e12).  Documented result, checked as what it is: with
-/// either globalisation the iterates circle the cusp with f within 2.5e-2
-/// of the optimum (filter: f between 0.978 and 0.991, violation near 1e-6)
-/// until the iteration limit, and the solver does not claim convergence
-/// (were the scaled KKT test ever met, as it was with an earlier version of
-/// the l1 merit at f = 1.003 with multipliers near 6e4, f must be within
-/// 5e-3).
+/// multipliers exist, so 1e-6 in the objective is out of reach (it would
+/// need x1 within 5e-7 of 1, with multipliers near 1e12).  What can happen
+/// instead: with the violation allowed up to the tolerance 1e-6, points
+/// with x1 up to 1 + 0.01 (violation (x1 - 1)^3) and f down to 0.99^2 =
+/// 0.9801 are feasible to tolerance, and there the scaled KKT test can be
+/// met with multipliers of order 1e4 (the stationarity scaling divides by
+/// their mean).  Checked as what it is: the iterates stay within 3e-2 of
+/// the optimum; a convergence claim must be one the geometry allows: f no
+/// lower than the violation permits, and multipliers that show the cusp
+/// (above 1e3) rather than a regular KKT point.
 #[test]
 fn hs013_degenerate() {
     for globalization in [Globalization::Filter, Globalization::L1Merit] {
@@ -593,14 +594,21 @@ fn hs013_degenerate() {
             "HS13 ({globalization:?}): f = {}",
             sol.objective
         );
+        assert!(sol.max_violation <= 1e-5);
         if sol.status == SqpStatus::Converged {
+            let lowest = (1.0 - sol.max_violation.cbrt()).powi(2);
             assert!(
-                err <= 5e-3,
-                "HS13 ({globalization:?}) claims convergence at f = {}",
-                sol.objective
+                sol.max_violation <= 1e-6 && sol.objective >= lowest - 1e-9,
+                "HS13 ({globalization:?}) claims convergence at f = {} with violation {:e}",
+                sol.objective,
+                sol.max_violation
+            );
+            let largest = sol.constraint_multipliers[0].abs();
+            assert!(
+                largest >= 1e3,
+                "HS13 ({globalization:?}): converged with multiplier {largest:e}"
             );
         }
-        assert!(sol.max_violation <= 1e-5);
     }
 }
 

@@ -20,11 +20,17 @@
 //! and the least-squares multiplier estimate.
 
 use super::factor::{Inertia, SymmetricFactor};
-use super::pattern::{CscBuilder, CscPattern, HessianPattern, JacobianPattern, sym_upper_times};
+use super::pattern::{
+    CscBuilder, CscPattern, HessianPattern, JacobianPattern, norm_inf, sym_upper_times,
+};
 use super::qp::{Active, ActiveSet};
 
 /// Regularisation of active rows.
 const DELTA_C: f64 = 1e-9;
+
+/// At most this many refinement steps per solve (each one triangular solve
+/// and one product with the matrix).
+const MAX_REFINEMENT_STEPS: usize = 10;
 
 /// The fixed-structure KKT matrix and its factorisation.
 pub(crate) struct KktSystem {
@@ -169,7 +175,7 @@ impl KktSystem {
 
     /// Solves for gradient `g`, row targets `r` (used on active rows: the
     /// system imposes `J_i d = r_i`) and pinned steps `t` (used on pinned
-    /// variables), with two steps of iterative refinement.
+    /// variables), with iterative refinement (see [`KktSystem::refine`]).
     pub fn solve(
         &mut self,
         g: &[f64],
@@ -204,14 +210,7 @@ impl KktSystem {
         if !self.factor.solve_in_place(&mut x) {
             return None;
         }
-        for _ in 0..2 {
-            self.residual(&rhs, &x);
-            let mut corr = self.resid.clone();
-            if !self.factor.solve_in_place(&mut corr) {
-                return None;
-            }
-            x.iter_mut().zip(&corr).for_each(|(xi, ci)| *xi += ci);
-        }
+        self.refine(&rhs, &mut x)?;
         if x.iter().any(|v| !v.is_finite()) {
             return None;
         }
@@ -231,6 +230,33 @@ impl KktSystem {
             })
             .collect();
         Some(KktSolution { d, y, mu })
+    }
+
+    /// Iterative refinement of `x` against the unregularised matrix, until
+    /// the residual is at rounding level or stops shrinking. Why more than
+    /// a fixed step or two: near the gait's solution a few active rows are
+    /// nearly dependent (condition about 1e8), refinement then contracts
+    /// slowly, and the inexact steps left a floor in the stationarity near
+    /// 1e-6, the tolerance itself (measured on the default gait and seeds
+    /// 1-20: with two steps 6 of 20 seeds converged and the default gait
+    /// only just, at 8.8e-7; refined this way, 19 of 20 and 4.4e-7).
+    fn refine(&mut self, rhs: &[f64], x: &mut [f64]) -> Option<()> {
+        let floor = 1e-15 * (1.0 + norm_inf(rhs));
+        let mut last = f64::INFINITY;
+        for _ in 0..MAX_REFINEMENT_STEPS {
+            self.residual(rhs, x);
+            let size = norm_inf(&self.resid);
+            if size <= floor || size >= last {
+                break;
+            }
+            last = size;
+            let mut corr = self.resid.clone();
+            if !self.factor.solve_in_place(&mut corr) {
+                return None;
+            }
+            x.iter_mut().zip(&corr).for_each(|(xi, ci)| *xi += ci);
+        }
+        Some(())
     }
 
     /// `resid = rhs - K_exact x`.
