@@ -28,8 +28,8 @@ pub struct StaticBuild {
     pub bins: Vec<PathBuf>,
 }
 
-/// Builds the binaries of `ws.bin_packages()` and the `vcan` test targets
-/// of `ws.vcan_packages`, linked statically.
+/// Builds the binaries of `ws.bin_packages()` (with `ws.bin_features()`)
+/// and the `vcan` test targets of `ws.vcan_packages`, linked statically.
 pub fn build(cargo: &str, ws: &Workspace) -> Result<StaticBuild> {
     let mut out = StaticBuild::default();
     let bin_packages = ws.bin_packages();
@@ -38,6 +38,10 @@ pub fn build(cargo: &str, ws: &Workspace) -> Result<StaticBuild> {
         bins.arg("--bins");
         for pkg in bin_packages {
             bins.args(["--package", &pkg.name]);
+        }
+        let features = ws.bin_features();
+        if !features.is_empty() {
+            bins.args(["--features", &features.join(",")]);
         }
         collect(&mut bins, ws, &mut out)?;
     }
@@ -64,14 +68,22 @@ pub fn build(cargo: &str, ws: &Workspace) -> Result<StaticBuild> {
     Ok(out)
 }
 
-/// `cargo SUBCOMMAND --target x86_64-unknown-linux-gnu` with
+/// `cargo SUBCOMMAND --release --target x86_64-unknown-linux-gnu` with
 /// `-C target-feature=+crt-static` added to RUSTFLAGS and JSON messages.
+///
+/// Release, because QEMU's emulation runs the code some 50 times slower
+/// than this host, and the physics behind `mit-sim --physics` must keep
+/// up with the bus there: the dev profile's opt-level 1 and debug
+/// assertions cost it a quarter more time per step (crates/sim README,
+/// Speed), and its full debug info makes the initramfs several times
+/// larger.  The build is for another target (and RUSTFLAGS) anyway, so it
+/// shares nothing with the host pass's dev build.
 fn cargo_static(cargo: &str, subcommand: &str) -> Command {
     let mut flags = std::env::var("RUSTFLAGS").unwrap_or_default();
     flags.push_str(" -C target-feature=+crt-static");
     let mut cargo = Command::new(cargo);
     cargo
-        .args([subcommand, "--target", TARGET])
+        .args([subcommand, "--release", "--target", TARGET])
         .arg("--message-format=json-render-diagnostics")
         .env("RUSTFLAGS", flags.trim());
     cargo

@@ -22,8 +22,17 @@ pub struct Package {
     pub dir: PathBuf,
     /// Names of its binary targets.
     pub bins: Vec<String>,
-    /// Directories of its path dependencies (normal and dev).
-    pub path_deps: Vec<PathBuf>,
+    /// Its path dependencies (normal and dev).
+    pub path_deps: Vec<PathDep>,
+}
+
+/// A dependency on another package of the workspace.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathDep {
+    /// The directory of its Cargo.toml.
+    pub dir: PathBuf,
+    /// The features asked of it (e.g. `canbus = { features = ["physics"] }`).
+    pub features: Vec<String>,
 }
 
 #[derive(Debug)]
@@ -60,12 +69,31 @@ impl Workspace {
         let wanted = |m: &Package| {
             self.vcan_packages
                 .iter()
-                .any(|v| v.id == m.id || v.path_deps.contains(&m.dir))
+                .any(|v| v.id == m.id || v.path_deps.iter().any(|d| d.dir == m.dir))
         };
         self.members
             .iter()
             .filter(|m| !m.bins.is_empty() && wanted(m))
             .collect()
+    }
+
+    /// The features the vcan packages ask of the packages in
+    /// [`bin_packages`](Self::bin_packages), as `package/feature`: their
+    /// binaries must be built with them, as `cargo test` of the vcan
+    /// packages alone would not build them (sim's vcan test spawns the
+    /// `mit-sim` of `canbus` with `physics`).
+    pub fn bin_features(&self) -> Vec<String> {
+        let mut features = Vec::new();
+        for m in self.bin_packages() {
+            let deps = self.vcan_packages.iter().flat_map(|v| &v.path_deps);
+            for f in deps.filter(|d| d.dir == m.dir).flat_map(|d| &d.features) {
+                let f = format!("{}/{f}", m.name);
+                if !features.contains(&f) {
+                    features.push(f);
+                }
+            }
+        }
+        features
     }
 
     /// Keeps only the vcan packages named in `names` (all if it is empty).
@@ -126,7 +154,15 @@ fn package(raw: &Value) -> Result<Package> {
     let deps = raw["dependencies"].as_array().into_iter().flatten();
     let path_deps = deps
         .filter(|d| d["kind"].is_null() || d["kind"] == "dev")
-        .filter_map(|d| d["path"].as_str().map(PathBuf::from))
+        .filter_map(|d| {
+            let features = d["features"].as_array().into_iter().flatten();
+            Some(PathDep {
+                dir: PathBuf::from(d["path"].as_str()?),
+                features: features
+                    .filter_map(|f| f.as_str().map(String::from))
+                    .collect(),
+            })
+        })
         .collect();
     Ok(Package {
         id: field("id")?.to_string(),
@@ -168,6 +204,12 @@ mod tests {
                           {"name": "anyhow", "kind": null}],
          "targets": [{"name": "runtime", "kind": ["bin"]},
                      {"name": "vcan", "kind": ["test"]}]},
+        {"id": "path+file:///w/crates/sim#0.1.0", "name": "sim",
+         "manifest_path": "/w/crates/sim/Cargo.toml",
+         "dependencies": [{"name": "canbus", "kind": "dev", "path": "/w/crates/canbus",
+                           "features": ["physics"]}],
+         "targets": [{"name": "sim", "kind": ["lib"]},
+                     {"name": "vcan", "kind": ["test"]}]},
         {"id": "path+file:///w/crates/dircon#0.1.0", "name": "dircon",
          "manifest_path": "/w/crates/dircon/Cargo.toml", "dependencies": [],
          "targets": [{"name": "dircon", "kind": ["bin"]},
@@ -182,15 +224,23 @@ mod tests {
         let names = |ps: Vec<&Package>| ps.iter().map(|p| p.name.clone()).collect::<Vec<_>>();
         assert_eq!(
             names(ws.vcan_packages.iter().collect()),
-            ["canbus", "runtime"]
+            ["canbus", "runtime", "sim"]
         );
         assert_eq!(names(ws.bin_packages()), ["canbus", "runtime"]);
         assert_eq!(ws.vcan_packages[0].dir, Path::new("/w/crates/canbus"));
         assert_eq!(ws.vcan_packages[0].bins, ["mit-sim"]);
+        assert_eq!(ws.bin_features(), ["canbus/physics"]);
+
+        // sim's tests spawn canbus's mit-sim, built with the feature they ask.
+        ws.select(&["sim".into()]).unwrap();
+        assert_eq!(names(ws.bin_packages()), ["canbus"]);
+        assert_eq!(ws.bin_features(), ["canbus/physics"]);
+        let mut ws = parse(META).unwrap();
 
         // runtime's tests may spawn mit-sim of canbus, its dependency.
         ws.select(&["runtime".into()]).unwrap();
         assert_eq!(names(ws.bin_packages()), ["canbus", "runtime"]);
+        assert!(ws.bin_features().is_empty());
         ws.select(&["canbus".into()]).unwrap_err();
         ws.select(&["dircon".into()]).unwrap_err();
     }

@@ -7,6 +7,7 @@
 //! stderr, unless `REQUIRE_VCAN=1`, which turns the skip into a failure:
 //! CI sets it, so that a test that did not run never passes silently.
 
+use std::path::Path;
 use std::sync::OnceLock;
 
 use socketcan::CanInterface;
@@ -65,5 +66,44 @@ pub fn test_interface() -> Option<String> {
             eprintln!("vcan tests NOT RUN: {reason}");
             None
         }
+    }
+}
+
+/// Whether `name` is a virtual CAN interface (vcan, vxcan): a network
+/// device without hardware (under /sys/devices/virtual/net) that is not a
+/// CAN controller either (netlink reports no CAN clock, which every
+/// controller driver does, slcan's serial adapters included).
+pub fn is_virtual(name: &str) -> bool {
+    Path::new("/sys/devices/virtual/net").join(name).exists()
+        && CanInterface::open(name)
+            .ok()
+            .and_then(|i| i.details().ok())
+            .is_some_and(|d| d.can.clock.is_none())
+}
+
+/// Slow time (`--slow-time N` of `mit-sim` and `runtime`: their clocks run
+/// N times slower than wall time, for a physics that cannot keep up with
+/// real time) is for simulated drivers on a virtual bus: on a real one,
+/// motor drivers would get their commands N times too rarely.  The error
+/// says why it is refused.
+pub fn check_slow_time(iface: &str, factor: u32) -> Result<(), String> {
+    if factor <= 1 || is_virtual(iface) {
+        return Ok(());
+    }
+    Err(format!(
+        "--slow-time {factor}: {iface} is not a virtual CAN interface (vcan, vxcan); slow \
+         time is only for simulated drivers on a virtual bus"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slow_time_is_refused_but_on_a_virtual_interface() {
+        assert!(check_slow_time("no-such-can0", 1).is_ok(), "real time");
+        let e = check_slow_time("no-such-can0", 4).unwrap_err();
+        assert!(e.contains("not a virtual CAN interface"), "{e}");
     }
 }

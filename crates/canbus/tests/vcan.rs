@@ -293,3 +293,11 @@ fn malformed_frames_still_get_replies_and_others_get_none() {
         "{stderr}"
     );
 }
+
+#[test]
+fn slow_time_is_allowed_on_the_test_interface() {
+    let Some(iface) = canbus::vcan::test_interface() else {
+        return;
+    };
+    canbus::vcan::check_slow_time(&iface, 8).expect("vcan is virtual");
+}

@@ -46,6 +46,8 @@ pub enum InputError {
     Log(#[from] LogError),
     #[error(transparent)]
     Bus(#[from] BusError),
+    #[error("{0}")]
+    SlowTime(String),
 }
 
 /// Everything a run needs, checked.
@@ -168,6 +170,13 @@ fn run_main(args: &RunArgs) -> u8 {
 pub fn prepare(a: &RunArgs) -> Result<Prepared, InputError> {
     let settings = a.settings();
     settings.validate()?;
+    if settings.slow_time > 1 {
+        // The in-process drivers of --dry-run run on wall time.
+        let iface = a.iface.as_deref().ok_or_else(|| {
+            InputError::SlowTime("--slow-time needs --iface (a virtual CAN interface)".into())
+        })?;
+        canbus::vcan::check_slow_time(iface, settings.slow_time).map_err(InputError::SlowTime)?;
+    }
     let config_text = std::fs::read_to_string(&a.config).map_err(|source| ConfigError::Read {
         path: a.config.clone(),
         source,
@@ -273,6 +282,16 @@ fn execute<B: Bus>(
     }
     for w in &p.warnings {
         note(&mut log, format!("warning: {w}"));
+    }
+    if p.settings.slow_time > 1 {
+        let n = format!(
+            "SLOW TIME x{0}: the run's clock runs {0} times slower than wall time (each \
+             10 ms period lasts {1} ms)",
+            p.settings.slow_time,
+            10 * p.settings.slow_time
+        );
+        println!("runtime: {n}");
+        note(&mut log, n);
     }
     println!(
         "runtime: {} drivers on {iface}; {} x {} samples of {}; log {}",

@@ -101,6 +101,13 @@ pub struct RunArgs {
     /// The pose the robot is brought to before the gains ramp down.
     #[arg(long, value_enum, default_value_t = StandPose::Zero)]
     pub stand: StandPose,
+    /// Slow time, for simulated drivers whose physics cannot keep up with
+    /// real time (an emulated VM): the run's clock runs N times slower
+    /// than wall time (every period N x 10 ms, every time and timeout with
+    /// it; the log's times are the run's).  Only on a virtual CAN
+    /// interface, with `mit-sim --slow-time N`.
+    #[arg(long, default_value_t = Settings::default().slow_time)]
+    pub slow_time: u32,
     /// SCHED_FIFO priority of the loop thread; 0 keeps normal scheduling.
     #[arg(long, default_value_t = 80)]
     pub rt_priority: i32,
@@ -128,6 +135,7 @@ impl RunArgs {
                 .cloned()
                 .collect(),
             stand: self.stand,
+            slow_time: self.slow_time,
         }
     }
 }

@@ -4,6 +4,13 @@
 //! later period.  A slot whose deadline has passed before the loop got to
 //! sleep for it is skipped (and counted) rather than run late: the drivers
 //! see a missing period, never a burst of them.
+//!
+//! Slow time ([`Ticker::slowed`], `--slow-time N`, virtual buses only): the
+//! run's clock runs N times slower than CLOCK_MONOTONIC, so each 10 ms
+//! period of the run lasts N x 10 ms of wall time.  Every time the loop
+//! sees (deadlines, wake-ups, receive windows, the log's times) is on the
+//! run's clock, so the schedule, the timeouts counted in periods and the
+//! log are those of a 100 Hz run.
 
 use std::time::{Duration, Instant};
 
@@ -40,6 +47,8 @@ impl Tick {
 
 pub struct Ticker {
     period_ns: u64,
+    /// Wall ns per ns of the run's clock (1 but in slow time).
+    slow_time: u64,
     epoch_ns: u64,
     epoch: Instant,
     next: u64,
@@ -51,12 +60,18 @@ pub struct Ticker {
 impl Ticker {
     /// Slot 0's deadline is now; the epoch of every log time.
     pub fn new(period_ns: u64) -> Self {
+        Self::slowed(period_ns, 1)
+    }
+
+    /// A ticker whose clock runs `slow_time` times slower than wall time.
+    pub fn slowed(period_ns: u64, slow_time: u32) -> Self {
         // Instant is CLOCK_MONOTONIC on Linux; taken back to back, the two
         // epochs agree to well under a microsecond.
         let epoch = Instant::now();
         let epoch_ns = monotonic_ns();
         Self {
             period_ns,
+            slow_time: u64::from(slow_time.max(1)),
             epoch_ns,
             epoch,
             next: 0,
@@ -71,12 +86,12 @@ impl Ticker {
 
     /// ns since the epoch.
     pub fn now_ns(&self) -> u64 {
-        monotonic_ns().saturating_sub(self.epoch_ns)
+        monotonic_ns().saturating_sub(self.epoch_ns) / self.slow_time
     }
 
     /// The `Instant` of a time since the epoch, for the bus's deadlines.
     pub fn instant_at(&self, ns: u64) -> Instant {
-        self.epoch + Duration::from_nanos(ns)
+        self.epoch + Duration::from_nanos(ns * self.slow_time)
     }
 
     /// Sleeps until the next slot's deadline and returns it.
@@ -94,7 +109,7 @@ impl Ticker {
             self.skipped += skipped;
         }
         let deadline_ns = k * self.period_ns;
-        let abs = self.epoch_ns + deadline_ns;
+        let abs = self.epoch_ns + deadline_ns * self.slow_time;
         let ts = TimeSpec::new((abs / 1_000_000_000) as i64, (abs % 1_000_000_000) as i64);
         // EINTR: sleep again to the same absolute deadline; any other
         // result (done, or an error no retry fixes) goes on.
@@ -131,6 +146,22 @@ mod tests {
             last = tick;
         }
         assert!(last.k >= 5);
+    }
+
+    #[test]
+    fn slow_time_stretches_the_periods_on_the_wall() {
+        let start = Instant::now();
+        let mut t = Ticker::slowed(1_000_000, 5);
+        let mut last = t.wait();
+        for _ in 0..4 {
+            last = t.wait();
+        }
+        // 1 ms periods on the run's clock, each 5 ms on the wall.
+        assert!(last.k >= 4, "{last:?}");
+        assert_eq!(last.deadline_ns, last.k * 1_000_000);
+        assert!(last.wake_ns >= last.deadline_ns);
+        assert!(start.elapsed() >= Duration::from_nanos(5 * last.deadline_ns));
+        assert!(u128::from(t.now_ns()) * 5 <= start.elapsed().as_nanos());
     }
 
     #[test]

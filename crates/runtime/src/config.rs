@@ -59,6 +59,10 @@ pub struct Settings {
     /// Joints the trajectory may leave out; they are held at zero.
     pub hold: Vec<String>,
     pub stand: StandPose,
+    /// Slow time: the run's clock runs this many times slower than wall
+    /// time (1: real time; more only on a virtual bus, see
+    /// `crate::clock`).
+    pub slow_time: u32,
 }
 
 impl Default for Settings {
@@ -75,6 +79,7 @@ impl Default for Settings {
             confirm_periods: 5,
             hold: DEFAULT_HOLD.split(',').map(String::from).collect(),
             stand: StandPose::Zero,
+            slow_time: 1,
         }
     }
 }
@@ -114,6 +119,9 @@ impl Settings {
         }
         if self.watchdog_periods == 0 {
             return bad("watchdog-periods", "must be at least 1");
+        }
+        if !(1..=1000).contains(&self.slow_time) {
+            return bad("slow-time", "must be 1 to 1000");
         }
         if self.confirm_periods == 0 {
             return bad("confirm-periods", "must be at least 1");

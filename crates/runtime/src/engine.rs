@@ -89,6 +89,7 @@ pub struct Engine<'a, B: Bus> {
     exit_unconfirmed: Option<(usize, usize)>,
     stream_periods: u64,
     max_frames: u16,
+    slow_time: u32,
 }
 
 impl<'a, B: Bus> Engine<'a, B> {
@@ -112,13 +113,14 @@ impl<'a, B: Bus> Engine<'a, B> {
             // A babbling bus must not hold the loop: a few frames per
             // driver per period at most.
             max_frames: (4 * n + 16).min(usize::from(u16::MAX)) as u16,
+            slow_time: s.slow_time,
         }
     }
 
     /// Runs the whole sequence.  `signals` counts SIGINT/SIGTERM (set by
     /// the caller's signal thread).  Returns the bus for inspection.
     pub fn run(mut self, signals: &AtomicU32) -> (RunResult, B) {
-        let mut ticker = Ticker::new(PERIOD_NS);
+        let mut ticker = Ticker::slowed(PERIOD_NS, self.slow_time);
         self.event(0, 0, Event::Start);
         loop {
             let tick = ticker.wait();

@@ -179,6 +179,23 @@ fn bad_input_is_refused_before_the_bus_is_opened() {
         "{}",
         text(&o)
     );
+    // Slow time only on a virtual CAN interface: not on any other, not in
+    // a dry run (whose in-process drivers keep wall time).
+    let cases: [(&[&str], &str); 2] = [
+        (&["--iface", "no-such-can0"], "not a virtual CAN interface"),
+        (&["--dry-run"], "--slow-time needs --iface"),
+    ];
+    for (bus, expect) in cases {
+        let o = bin()
+            .args(bus)
+            .args(["--slow-time", "4", "--trajectory", s(&traj)])
+            .args(["--config", s(&cfg), "--log", s(&dir.join("z.mcap"))])
+            .output()
+            .expect("run the runtime binary");
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(text(&o).contains(expect), "{}", text(&o));
+        assert!(!dir.join("z.mcap").exists(), "a log was started");
+    }
 }
 
 fn dry_run(dir: &Path, traj: &Path, cfg: &Path, cycles: u32) -> (Child, PathBuf) {

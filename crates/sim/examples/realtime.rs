@@ -1,14 +1,15 @@
 //! How fast the simulation runs, without criterion: simulated seconds per
-//! wall-clock second and time per physics step, on the crouched stance (or
-//! on a trajectory.csv given as argument).  `mit-sim --physics` needs a
-//! real-time factor above 1 at the configured step.
+//! wall-clock second and time per physics step, with how well the run
+//! tracked, for each physics step and solver setting, on the planned gait
+//! of tests/data (or a trajectory.csv given as argument).  `mit-sim
+//! --physics` needs a real-time factor above 1 at its step.
 //!
 //! `cargo run --release -p sim --example realtime [-- out/trajectory.csv]`
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{BOTH_FEET, URDF, crouch, hold_csv, planar_model, static_torques};
+use common::{PLANNED_GAIT, URDF};
 use sim::{SimConfig, Trajectory, track};
 use std::time::Instant;
 
@@ -21,33 +22,34 @@ fn main() {
             });
             (path, t)
         }
-        None => {
-            let model = planar_model();
-            let q = crouch(&model, 0.3);
-            let csv = hold_csv(&model, &q, &static_torques(&model, &q, &BOTH_FEET), 101);
-            (
-                "crouched stance".to_string(),
-                Trajectory::parse(&csv, "stance").unwrap(),
-            )
-        }
+        None => (
+            "planned gait".to_string(),
+            Trajectory::parse(PLANNED_GAIT, "planned gait").unwrap(),
+        ),
     };
-    for step in [1e-3, 5e-4, 2.5e-4] {
+    let cycles = (5.0 / traj.cycle_time()).ceil() as usize;
+    for (step, iterations) in [(1e-3, 4), (1e-3, 2), (1e-3, 1), (5e-4, 4), (5e-4, 1)] {
         let config = SimConfig {
             step,
-            cycles: (10.0 / traj.cycle_time()).ceil() as usize,
+            solver_iterations: iterations,
+            cycles,
             ..SimConfig::default()
         };
         let start = Instant::now();
         let out = track(URDF, &traj, &config).unwrap();
         let wall = start.elapsed().as_secs_f64();
-        let sim = out.report.simulated_s;
+        let r = &out.report;
+        let sim = r.simulated_s;
         println!(
-            "{name}, step {:.2} ms: {sim:.1} s simulated in {wall:.2} s, real-time factor {:.1}, \
-             {:.1} us per step{}",
+            "{name}, step {:.2} ms, {iterations} solver iterations: {sim:.1} s in {wall:.2} s, \
+             real-time factor {:.1}, {:.1} us per step; {}, {:.3} of the planned distance, \
+             tracking RMS max {:.4} rad",
             step * 1e3,
             sim / wall,
             1e6 * wall / (sim / step),
-            if out.report.fell { " (fell)" } else { "" }
+            if r.fell { "FELL" } else { "walked" },
+            r.distance_ratio.unwrap_or(f64::NAN),
+            r.tracking_rms_max_rad,
         );
     }
 }

@@ -145,6 +145,24 @@ impl Default for SimConfig {
 }
 
 impl SimConfig {
+    /// The settings of a world that must keep up with a bus in real time
+    /// (`mit-sim --physics`): the defaults at a 1 ms physics step with one
+    /// solver iteration instead of four.  Rapier rebuilds the multibody's
+    /// mass matrix at every iteration (most of a step's cost), so this is
+    /// three times faster (39 against 114 us a step on the planned gait,
+    /// `examples/realtime.rs`); the integration is first order in the
+    /// iteration's length, so its error in free motion is four times
+    /// larger (`tests/engine_vs_dynamics.rs`), while the tracked gait and
+    /// stances, closed by the drivers' PD, walk and stand the same
+    /// (`tests/tracking.rs` runs its stances at both settings).
+    pub fn real_time() -> Self {
+        Self {
+            step: 1e-3,
+            solver_iterations: 1,
+            ..Self::default()
+        }
+    }
+
     /// Parses TOML; `origin` names the text in errors (a path, or
     /// "built-in").  Keys not given keep their defaults, except `gains`,
     /// whose entries are merged into the default table.

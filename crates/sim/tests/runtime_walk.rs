@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicBool, AtomicU32};
 
 use canbus::MemoryHub;
 use canbus::sim::SimServer;
-use canbus::sim::physics::{PhysicsRobot, PhysicsSummary, mit_sim_config};
+use canbus::sim::physics::{PhysicsRobot, PhysicsSummary};
 use clap::Parser;
 use common::walk::assert_walked;
 use common::{PLANNED_GAIT, URDF, bus_map_for};
@@ -58,7 +58,7 @@ fn walk() -> Walk {
 
     let hub = MemoryHub::new();
     let (mut physics, drivers) =
-        PhysicsRobot::new(&p.map, URDF, &gait, &mit_sim_config()).expect("the physics");
+        PhysicsRobot::new(&p.map, URDF, &gait, &sim::SimConfig::real_time()).expect("the physics");
     let mut server = SimServer::new(drivers);
     let mut drivers_bus = hub.endpoint(&p.map.command_ids());
     let stop = Arc::new(AtomicBool::new(false));

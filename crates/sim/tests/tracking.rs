@@ -16,12 +16,29 @@ fn stance(q: &nalgebra::DVector<f64>, points: &[&str]) -> Trajectory {
     Trajectory::parse(&hold_csv(&model, q, &tau, 21), "stance").unwrap()
 }
 
+/// The settings the stances are held at: the offline defaults, and the
+/// real-time ones of the physics behind simulated drivers (1 ms, one
+/// solver iteration: `SimConfig::real_time`), which must hold them as well.
+fn settings() -> [(&'static str, SimConfig); 2] {
+    [
+        ("default", SimConfig::default()),
+        ("real time", SimConfig::real_time()),
+    ]
+}
+
 /// Crouched on both feet for 2 s (measured: RMS 0.0020 rad, base drift
-/// 7 mm, no foot event).
+/// 7 mm, no foot event; at the real-time settings RMS 0.0022 rad).
 #[test]
 fn crouched_stance_is_held_for_two_seconds() {
+    for (name, config) in settings() {
+        println!("{name} settings:");
+        crouched_stance(&config);
+    }
+}
+
+fn crouched_stance(config: &SimConfig) {
     let q = crouch(&planar_model(), 0.3);
-    let out = track(URDF, &stance(&q, &BOTH_FEET), &SimConfig::default()).unwrap();
+    let out = track(URDF, &stance(&q, &BOTH_FEET), config).unwrap();
     let r = &out.report;
     println!("{r}");
     assert!(!r.fell, "{:?}", r.fall);
@@ -50,11 +67,18 @@ fn crouched_stance_is_held_for_two_seconds() {
 }
 
 /// On the left foot, the right one lifted, for 2 s (measured: RMS 0.011
-/// rad); the right foot never touches.
+/// rad, at the real-time settings 0.011); the right foot never touches.
 #[test]
 fn one_leg_stance_is_held() {
+    for (name, config) in settings() {
+        println!("{name} settings:");
+        one_leg_stance(&config);
+    }
+}
+
+fn one_leg_stance(config: &SimConfig) {
     let q = left_stance(&planar_model(), 0.15, 0.35);
-    let out = track(URDF, &stance(&q, &BOTH_FEET[..2]), &SimConfig::default()).unwrap();
+    let out = track(URDF, &stance(&q, &BOTH_FEET[..2]), config).unwrap();
     let r = &out.report;
     println!("{r}");
     assert!(!r.fell, "{:?}", r.fall);

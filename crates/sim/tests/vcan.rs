@@ -10,14 +10,24 @@
 //! directory (`cargo test` and the VM of `cargo xtask test` put them
 //! there); `MIT_SIM_BIN` and `RUNTIME_BIN` override them.
 //!
-//! The physics must keep up with the bus in real time: mit-sim measures
-//! its own speed when it starts, and on a machine where it runs slower
-//! than twice real time (a VM under QEMU's emulation runs the engine's
-//! floating point about 100 times slower) a walk would say nothing about
-//! the gait, so the test says `physics walk over vcan NOT RUN` and why.
+//! The physics must keep up with the bus: at least three times as fast as
+//! the drivers' clock (its speed under emulation varies by a third with
+//! the host's load, and walking costs more than the measurement on the
+//! gantry).  The test measures it first (as `mit-sim` does), and where it
+//! is slower than that (QEMU's emulation, the VM of `cargo xtask test`,
+//! runs it at 0.3 to 0.45 x real time) both binaries run in slow time (`--slow-time N`, N the smallest whole factor
+//! that gives the margin): their clocks, the runtime's 100 Hz loop, the
+//! drivers' integration and watchdogs and the physics run N times slower
+//! than wall time, the same for all, so the run is the 100 Hz run on the
+//! run's clock.  The test prints the factor, and checks that the world
+//! never fell behind the drivers' clock.  Besides the walk it reads the
+//! runtime's MCAP log back with the mcap crate: every topic of the
+//! runtime's layout, and one command and one reply per driver, one
+//! reference, measured state and timing record per period of the stream.
 
 mod common;
 
+use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -32,9 +42,11 @@ use nix::unistd::Pid;
 
 const CYCLES: u32 = 3;
 const START_TIMEOUT: Duration = Duration::from_secs(120);
-const RUN_TIMEOUT: Duration = Duration::from_secs(180);
-/// Below this real-time factor the physics cannot follow the bus.
-const MIN_REAL_TIME_FACTOR: f64 = 2.0;
+/// The run takes about 9 s on its clock (start sequence, 3 cycles, stand
+/// down); this, times the slow-time factor.
+const RUN_TIMEOUT: Duration = Duration::from_secs(60);
+/// The physics must run at least this much faster than the drivers' clock.
+const MIN_REAL_TIME_FACTOR: f64 = 3.0;
 
 /// A binary of the workspace: `$var`, or beside this test's directory.
 fn binary(name: &str, var: &str) -> PathBuf {
@@ -79,13 +91,55 @@ fn collect(mut r: impl Read + Send + 'static) -> std::thread::JoinHandle<String>
     })
 }
 
-/// The real-time factor in mit-sim's ready line.
-fn real_time_factor(ready: &str) -> f64 {
-    let tail = ready
-        .split("real-time factor ")
-        .nth(1)
-        .unwrap_or_else(|| panic!("no real-time factor in {ready:?}"));
-    tail.trim().parse().expect("a number")
+/// The slow-time factor for physics that runs `rtf` times faster than
+/// real time here: 1 (real time) where it is fast enough.
+fn slow_time_for(rtf: f64) -> u32 {
+    (MIN_REAL_TIME_FACTOR / rtf).ceil().max(1.0) as u32
+}
+
+/// Messages by topic and, for those that have one, the runtime's phase.
+fn message_counts(log: &Path) -> BTreeMap<(String, String), usize> {
+    let buf = std::fs::read(log).expect("the runtime's log");
+    let mut counts = BTreeMap::new();
+    for m in mcap::MessageStream::new(&buf).expect("an MCAP file") {
+        let m = m.expect("every message reads");
+        let json: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
+        let phase = json["phase"].as_str().unwrap_or("").to_string();
+        *counts.entry((m.channel.topic.clone(), phase)).or_default() += 1;
+    }
+    counts
+}
+
+/// The log's topics and counts: every topic of the runtime's layout, and
+/// in the stream one timing record, one reference and one measured state
+/// per period, a command to every driver and its reply.
+fn assert_log_counts(log: &Path, drivers: usize, stream_periods: usize) {
+    let counts = message_counts(log);
+    let count = |topic: &str, phase: Option<&str>| -> usize {
+        let of_phase = |p: &String| phase.is_none_or(|phase| p == phase);
+        counts
+            .iter()
+            .filter(|((t, p), _)| t == topic && of_phase(p))
+            .map(|(_, n)| n)
+            .sum()
+    };
+    println!("log: {counts:?}");
+    for topic in ["/events", "/joint_states", "/feedback"] {
+        assert!(count(topic, None) > 0, "no {topic} in the log");
+    }
+    assert_eq!(count("/robot_description", None), 1);
+    assert_eq!(count("/timing", Some("stream")), stream_periods);
+    assert_eq!(count("/reference", Some("stream")), stream_periods);
+    assert_eq!(count("/command", Some("stream")), drivers * stream_periods);
+    // A measured state every period, and a reply to every command but
+    // those of the last period (the loop stops listening).
+    let (periods, commands) = (count("/timing", None), count("/command", None));
+    assert!(count("/joint_states", None) + 1 >= periods);
+    let replies = count("/feedback", None);
+    assert!(
+        replies <= commands && replies + drivers >= commands,
+        "{replies} replies to {commands} commands"
+    );
 }
 
 #[test]
@@ -107,9 +161,25 @@ fn the_runtime_walks_the_simulated_robot_over_vcan() {
     let summary_path = dir.join("physics.json");
     let log_path = dir.join("run.mcap");
 
+    let rtf = canbus::sim::physics::real_time_factor(URDF, &sim::SimConfig::real_time(), 200)
+        .expect("the physics");
+    let slow = slow_time_for(rtf);
+    let slow_arg = slow.to_string();
+    let mode = match slow {
+        1 => format!("in real time (physics at {rtf:.2} x real time)"),
+        n => format!(
+            "in SLOW TIME x{n}: physics at {rtf:.2} x real time here, so mit-sim's and the \
+             runtime's clocks run {n} times slower than wall time"
+        ),
+    };
+    // Straight to the process's stderr, past the harness's capture: the
+    // mode must show in the output of a passing run.
+    let _ = writeln!(std::io::stderr(), "physics walk over {iface} {mode}");
+    let run_timeout = RUN_TIMEOUT * slow;
+
     let mut sim = Command::new(binary("mit-sim", "MIT_SIM_BIN"))
         .args(["--iface", &iface, "--config", &config, "--physics"])
-        .args(["--trajectory", &traj, "--summary"])
+        .args(["--trajectory", &traj, "--slow-time", &slow_arg, "--summary"])
         .arg(&summary_path)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -133,20 +203,7 @@ fn the_runtime_walks_the_simulated_robot_over_vcan() {
         let _ = sim.kill();
         panic!("mit-sim did not get ready: {}", sim_err.join().unwrap());
     };
-    let rtf = real_time_factor(&ready);
-    if rtf < MIN_REAL_TIME_FACTOR {
-        let _ = kill(Pid::from_raw(sim.id() as i32), Signal::SIGTERM);
-        wait(&mut sim, RUN_TIMEOUT, "mit-sim");
-        // Straight to the process's stderr, past the harness's capture: a
-        // skip must show in the output of a passing run.
-        let _ = writeln!(
-            std::io::stderr(),
-            "physics walk over {iface} NOT RUN: the physics runs at {rtf:.2} x real time \
-             here (at least {MIN_REAL_TIME_FACTOR} needed; an emulated VM is this slow: run \
-             it on a host with vcan or in a VM with ACCEL=kvm)"
-        );
-        return;
-    }
+    println!("{ready}");
 
     let mut rt = Command::new(binary("runtime", "RUNTIME_BIN"))
         .args([
@@ -158,6 +215,7 @@ fn the_runtime_walks_the_simulated_robot_over_vcan() {
             &config,
         ])
         .args(["--cycles", &CYCLES.to_string(), "--watchdog-periods", "25"])
+        .args(["--slow-time", &slow_arg])
         .arg("--log")
         .arg(&log_path)
         .stdout(Stdio::piped())
@@ -168,10 +226,10 @@ fn the_runtime_walks_the_simulated_robot_over_vcan() {
         collect(rt.stdout.take().unwrap()),
         collect(rt.stderr.take().unwrap()),
     );
-    let code = wait(&mut rt, RUN_TIMEOUT, "the runtime");
+    let code = wait(&mut rt, run_timeout, "the runtime");
     let rt_text = format!("{}{}", rt_out.join().unwrap(), rt_err.join().unwrap());
     kill(Pid::from_raw(sim.id() as i32), Signal::SIGTERM).expect("SIGTERM mit-sim");
-    let sim_code = wait(&mut sim, RUN_TIMEOUT, "mit-sim");
+    let sim_code = wait(&mut sim, run_timeout, "mit-sim");
     let sim_text = sim_err.join().unwrap();
     println!("runtime:\n{rt_text}\nmit-sim:\n{sim_text}");
     assert_eq!(code, Some(0), "the runtime's exit");
@@ -189,4 +247,6 @@ fn the_runtime_walks_the_simulated_robot_over_vcan() {
         gait.stride().unwrap(),
         CYCLES,
     );
+    let stream_periods = CYCLES as usize * gait.cycle_len();
+    assert_log_counts(&log_path, report.joints.len(), stream_periods);
 }

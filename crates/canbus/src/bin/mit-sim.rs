@@ -67,13 +67,20 @@ struct Args {
     /// The robot [default: biped.urdf beside the bus map].
     #[arg(long)]
     urdf: Option<PathBuf>,
-    /// Simulation settings, crates/sim's TOML [default: its defaults with a
-    /// 1 ms physics step].
+    /// Simulation settings, crates/sim's TOML [default: its real-time
+    /// settings, `SimConfig::real_time`: 1 ms physics step, one solver
+    /// iteration].
     #[arg(long)]
     sim_config: Option<PathBuf>,
     /// Write the physics summary (fell or not, distance) as JSON here.
     #[arg(long)]
     summary: Option<PathBuf>,
+    /// Slow time: the drivers' clock (integration, watchdog, physics) runs
+    /// N times slower than wall time, for a physics too slow for real time
+    /// (an emulated VM); run the runtime with the same --slow-time.  Only
+    /// on a virtual CAN interface.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    slow_time: u32,
 }
 
 #[cfg(feature = "physics")]
@@ -251,14 +258,22 @@ fn run(args: &Args) -> Result<ExitCode, (u8, String)> {
         });
     }
 
+    canbus::vcan::check_slow_time(iface, args.slow_time).map_err(bad)?;
     let (mut server, mut physics) = drivers(args, &map, config)?;
+    server.set_slow_time(args.slow_time);
     let mut bus =
         SocketCanBus::open(iface, &server.command_ids()).map_err(|e| bad(e.to_string()))?;
     let ids: Vec<String> = map.joints.iter().map(|j| j.can_id.to_string()).collect();
-    let note = match &physics {
+    let mut note = match &physics {
         Some(p) => physics_note(p)?,
         None => String::new(),
     };
+    if args.slow_time > 1 {
+        note += &format!(
+            ", SLOW TIME x{0}: the drivers' clock runs {0} times slower than wall time",
+            args.slow_time
+        );
+    }
     println!(
         "mit-sim: ready: serving {} drivers on {iface} (CAN ids {}){note}",
         map.joints.len(),

@@ -181,16 +181,33 @@ impl SimDriver {
         encode_reply(&r, self.params.master_id, &self.params.ranges)
     }
 
+    /// Sets the integration step (e.g. to the physics step of a world
+    /// behind the model, which moves only once per step of its own).
+    pub fn set_step(&mut self, step: Duration) {
+        self.params.step = step;
+    }
+
     /// Integrates the joint up to `now` in fixed steps.
     pub fn advance(&mut self, now: Duration) {
+        self.skip_stall(now);
+        while self.next_step() <= now {
+            let step = self.next_step() - self.sim_time;
+            self.tick(step.as_secs_f32());
+            self.sim_time += step;
+        }
+    }
+
+    /// When the next integration step ends.
+    pub fn next_step(&self) -> Duration {
+        self.sim_time + self.params.step.max(Duration::from_micros(1))
+    }
+
+    /// Jumps to `MAX_CATCH_UP` before `now` if further behind, counting a
+    /// stall.
+    pub(crate) fn skip_stall(&mut self, now: Duration) {
         if now.saturating_sub(self.sim_time) > MAX_CATCH_UP {
             self.sim_time = now - MAX_CATCH_UP;
             self.stats.stalls += 1;
-        }
-        let step = self.params.step.max(Duration::from_micros(1));
-        while self.sim_time + step <= now {
-            self.tick(step.as_secs_f32());
-            self.sim_time += step;
         }
     }
 

@@ -6,6 +6,9 @@
 //! whole robot on the ground, so the replies are the simulated robot's
 //! joint states and `runtime --iface vcan0` walks it.
 //!
+//! Each driver steps at the physics step, so its PD law runs at the
+//! physics rate on the state the world has at that step.
+//!
 //! The robot hangs on a [`Gantry`] until every driver of a planned joint
 //! has been commanded the gait's first sample (position and velocity of
 //! the trajectory's first row, within two quantisation steps of the
@@ -90,8 +93,9 @@ pub struct PhysicsSummary {
     /// The base at the end.
     pub base: Option<BaseState>,
     /// The largest delay of the world behind the server's clock that the
-    /// watch saw, s: a world that cannot keep up with real time is not the
-    /// robot the controller thinks it drives.
+    /// watch saw (the clock read after the world caught up with it), s: a
+    /// world that cannot keep up with its clock is not the robot the
+    /// controller thinks it drives.
     pub max_lag_s: f64,
     /// `[t, x, z, pitch]` of the base every 10 ms of world time from the
     /// release on: how far it had walked at any moment (e.g. at the end
@@ -128,7 +132,7 @@ impl std::fmt::Display for PhysicsSummary {
         }
         write!(
             f,
-            "; world at most {:.1} ms behind real time",
+            "; world at most {:.1} ms behind the drivers' clock",
             1e3 * self.max_lag_s
         )
     }
@@ -169,7 +173,7 @@ impl PhysicsRobot {
         let traj = Trajectory::load(trajectory).map_err(SimError::from)?;
         let config = match config {
             Some(path) => SimConfig::load(path)?,
-            None => mit_sim_config(),
+            None => SimConfig::real_time(),
         };
         Self::new(map, &text, &traj, &config)
     }
@@ -226,11 +230,11 @@ impl PhysicsRobot {
                 gear_ratio: j.gear_ratio.into(),
             };
             let handle = shared.joint(&j.name, actuator)?;
-            drivers.push(SimDriver::with_model(
-                j,
-                map,
-                Box::new(PhysicsJoint(handle)),
-            ));
+            let mut driver = SimDriver::with_model(j, map, Box::new(PhysicsJoint(handle)));
+            // The world moves once a physics step: finer driver steps
+            // would evaluate the PD law again on the same state.
+            driver.set_step(Duration::from_secs_f64(config.step));
+            drivers.push(driver);
         }
         let me = Self {
             shared,
@@ -315,18 +319,6 @@ fn cue_met(c: &StartCue, drivers: &[SimDriver]) -> bool {
             && (cmd.p - c.p).abs() <= c.tol_p
             && (cmd.v - c.v).abs() <= c.tol_v
     })
-}
-
-/// The simulation settings of `mit-sim --physics` without `--sim-config`:
-/// the offline defaults with a 1 ms physics step.  The world must keep up
-/// with the bus in real time beside the runtime on a small machine, and
-/// 0.5 ms leaves a real-time factor of only about 2 (crates/sim README);
-/// at 1 ms it is about 5, and the default gains track as well there.
-pub fn mit_sim_config() -> SimConfig {
-    SimConfig {
-        step: 1e-3,
-        ..SimConfig::default()
-    }
 }
 
 /// How many times faster than real time the world of `urdf` steps under

@@ -25,6 +25,9 @@ pub struct ServerStats {
 pub struct SimServer {
     drivers: Vec<SimDriver>,
     stats: ServerStats,
+    /// The drivers' clock runs this many times slower than wall time
+    /// ([`set_slow_time`](Self::set_slow_time)).
+    slow_time: u32,
 }
 
 impl SimServer {
@@ -32,7 +35,18 @@ impl SimServer {
         Self {
             drivers,
             stats: ServerStats::default(),
+            slow_time: 1,
         }
+    }
+
+    /// Slow time: the drivers' clock (their integration, watchdog and what
+    /// `serve_with`'s `watch` is given) runs `factor` times slower than wall
+    /// time, for a physics world that cannot keep up with real time (an
+    /// emulated VM); the controller on the bus must run its clock as slowly
+    /// (`runtime --slow-time`).  `mit-sim` allows it on virtual interfaces
+    /// only ([`crate::vcan::check_slow_time`]).
+    pub fn set_slow_time(&mut self, factor: u32) {
+        self.slow_time = factor.max(1);
     }
 
     /// The CAN ids the drivers listen on: the receive filter to open the
@@ -61,7 +75,9 @@ impl SimServer {
     /// [`serve`](Self::serve), calling `watch` with the time and the
     /// drivers after every frame and every idle wake-up: what a model behind
     /// the drivers needs to see of their commands (e.g. the physics
-    /// releasing its robot once the gait starts).
+    /// releasing its robot once the gait starts).  The time is read after
+    /// the drivers were brought up to date, so that a model too slow for
+    /// the clock sees how far behind it is.
     ///
     /// Every driver is brought up to the frame's time before the addressed
     /// one answers: drivers whose joints are coupled (one physics world
@@ -74,13 +90,13 @@ impl SimServer {
         watch: &mut dyn FnMut(Duration, &[SimDriver]),
     ) -> Result<(), BusError> {
         let epoch = Instant::now();
+        let slow_time = self.slow_time;
+        let clock = || epoch.elapsed() / slow_time;
         while !stop.load(Ordering::Relaxed) {
             match bus.recv(Instant::now() + IDLE_WAKE) {
                 Ok(Some(f)) => {
-                    let now = epoch.elapsed();
-                    for d in &mut self.drivers {
-                        d.advance(now);
-                    }
+                    let now = clock();
+                    advance(&mut self.drivers, now);
                     match self
                         .drivers
                         .iter_mut()
@@ -97,11 +113,8 @@ impl SimServer {
                 }
                 Err(e) => return Err(e),
             }
-            let now = epoch.elapsed();
-            for d in &mut self.drivers {
-                d.advance(now);
-            }
-            watch(now, &self.drivers);
+            advance(&mut self.drivers, clock());
+            watch(clock(), &self.drivers);
         }
         Ok(())
     }
@@ -115,6 +128,27 @@ impl SimServer {
             (self, r)
         });
         SimHandle { stop, thread }
+    }
+}
+
+/// Brings every driver up to `now` in lockstep, one integration step at a
+/// time with every driver in turn.  When one physics world stands behind
+/// all of them (it steps once every driver has passed its next step), each
+/// driver then closes its PD loop on the world as it moves, at the physics
+/// rate; advanced one after another, the first would integrate the whole
+/// time since the last frame on the state the world had at its start (a
+/// torque held for that long, which this robot's light feet do not stand:
+/// crates/sim's README).
+fn advance(drivers: &mut [SimDriver], now: Duration) {
+    for d in drivers.iter_mut() {
+        d.skip_stall(now);
+    }
+    while let Some(t) = drivers.iter().map(SimDriver::next_step).min()
+        && t <= now
+    {
+        for d in drivers.iter_mut() {
+            d.advance(t);
+        }
     }
 }
 
@@ -137,5 +171,42 @@ impl SimHandle {
 
     pub fn is_finished(&self) -> bool {
         self.thread.is_finished()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::MotorRanges;
+    use crate::sim::{DriverParams, JointModel};
+    use std::sync::Mutex;
+
+    /// Records which driver stepped, in order.
+    struct Recorder(usize, Arc<Mutex<Vec<usize>>>);
+
+    impl JointModel for Recorder {
+        fn step(&mut self, _: f32, _: f32) {
+            self.1.lock().unwrap().push(self.0);
+        }
+        fn position(&self) -> f32 {
+            0.0
+        }
+        fn velocity(&self) -> f32 {
+            0.0
+        }
+    }
+
+    #[test]
+    fn drivers_are_advanced_in_lockstep() {
+        let order = Arc::new(Mutex::new(Vec::new()));
+        let mut drivers: Vec<SimDriver> = (0..3)
+            .map(|i| {
+                let mut p = DriverParams::new(i as u8 + 1, 0, MotorRanges::MINI_CHEETAH);
+                p.step = Duration::from_millis(1);
+                SimDriver::new(p, Box::new(Recorder(i, order.clone())))
+            })
+            .collect();
+        advance(&mut drivers, Duration::from_micros(2500));
+        assert_eq!(*order.lock().unwrap(), [0, 1, 2, 0, 1, 2]);
     }
 }
