@@ -45,22 +45,11 @@ impl<T: Scalar> JointKind<T> {
         }
     }
 
-    /// Column `k` of the motion subspace `S` in the child's frame (a free
-    /// flyer's columns are the unit motions).
-    #[inline]
-    pub fn subspace_column(&self, k: usize) -> Motion<T> {
-        self.axis_motion().unwrap_or_else(|| {
-            let mut e = nalgebra::Vector6::zeros();
-            e[k] = T::one();
-            Motion::from_vector(&e)
-        })
-    }
-
     /// Column `k` of `S` expressed through `placement` (`placement.act(S_k)`),
     /// skipping the products with the column's zero half: a revolute axis
     /// has no linear part, a free flyer's columns are unit vectors. The
     /// result is the same to the last bit (the skipped terms are exact
-    /// zeros), at a third of the cost.
+    /// zeros).
     #[inline]
     pub fn subspace_column_through(&self, k: usize, placement: &Se3<T>) -> Motion<T> {
         let r = &placement.rotation;

@@ -30,21 +30,12 @@ impl<T: Scalar> Se3<T> {
 
     /// The rotation by `angle` about the unit `axis` (Rodrigues' formula).
     pub fn from_axis_angle(axis: &Vector3<T>, angle: T) -> Self {
-        // I + s K + (1 - c) K^2, entry by entry in the order nalgebra's
-        // matrix expression evaluates it (bit for bit the same; the
-        // expression built temporaries through iterators). The cheaper
-        // c I + s K + (1 - c) a a^T rounds differently, and the default
-        // gait's solve ends within a factor of two of its 1e-6
-        // stationarity floor: that rounding moved it above (measured:
-        // converged in 33 iterations, then a QP failure after 65).
+        // Not the cheaper c I + s [a]x + (1 - c) a a^T: it rounds
+        // differently in the last bit, and BENCHMARKS.md (Dynamics) says
+        // what that did to the gait's solve before its KKT refinement.
         let k = skew(axis);
         let (s, c) = angle.sin_cos();
-        let t = T::one() - c;
-        let r = Matrix3::from_fn(|i, j| {
-            let kk = k[(i, 0)] * k[(0, j)] + k[(i, 1)] * k[(1, j)] + k[(i, 2)] * k[(2, j)];
-            let identity = if i == j { T::one() } else { T::zero() };
-            (identity + k[(i, j)] * s) + kk * t
-        });
+        let r = Matrix3::identity() + k * s + k * k * (T::one() - c);
         Self::new(r, Vector3::zeros())
     }
 
