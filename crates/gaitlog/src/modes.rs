@@ -7,7 +7,8 @@ use crate::series::{GaitSeries, TIME_TOLERANCE};
 
 /// A leg.  Joints, links and contact points carry the conventions'
 /// `left_` / `right_` prefixes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Side {
     Left,
     Right,
@@ -28,6 +29,11 @@ impl Side {
             Side::Left => "left",
             Side::Right => "right",
         }
+    }
+
+    /// 0 for the left leg, 1 for the right: the index of per-leg arrays.
+    pub fn index(self) -> usize {
+        self as usize
     }
 
     pub fn other(self) -> Side {

@@ -16,27 +16,8 @@ use crate::error::Result;
 use crate::robot::SimRobot;
 use serde::Serialize;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Side {
-    Left,
-    Right,
-}
-
-impl Side {
-    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
-
-    pub fn prefix(self) -> &'static str {
-        match self {
-            Self::Left => "left_",
-            Self::Right => "right_",
-        }
-    }
-
-    fn index(self) -> usize {
-        self as usize
-    }
-}
+/// The legs, as every crate names them (gaitlog's).
+pub use gaitlog::Side;
 
 /// A foot landing.
 #[derive(Debug, Clone, PartialEq, Serialize)]
