@@ -1,11 +1,19 @@
 //! A probe of the default symmetric gait (or `baseline`): plans it from the
 //! walking guess with the iteration table (`cont` adds time-step
-//! continuation). Environment: `PROBE_CONFIG=FILE.toml` reads a
-//! configuration, `PROBE_CURV=exact|obj|ad<threshold>` picks the curvature
-//! (default: adaptive), `PROBE_DETAIL=1` prints the solver's detailed log,
-//! `PROBE_GUESS=1` the guess's worst rows, `PROBE_TIME=1` times the
-//! derivative evaluations, `PROBE_SPARSE=1` checks the sparse Jacobian
-//! against central differences.
+//! continuation). Environment:
+//! - `PROBE_CONFIG=FILE.toml` reads a configuration;
+//! - `PROBE_CURV=exact|obj|projected|ad<threshold>` picks the curvature
+//!   (default: the solver's, adaptive);
+//! - `PROBE_SEED=N` perturbs the guess as `plan --seed N`;
+//! - `PROBE_QP=faer` gives Clarabel faer's supernodal LDL^T;
+//! - `PROBE_DETAIL=1` prints the solver's detailed log;
+//! - `PROBE_GUESS=1` the guess's worst rows, `PROBE_RANK=1` the rank of its
+//!   equality rows;
+//! - `PROBE_MULT=1` the largest multipliers at the solution and the rank
+//!   there;
+//! - `PROBE_TIME=1` times the derivative evaluations (and stops);
+//! - `PROBE_SPARSE=1` checks the sparse Jacobian against central
+//!   differences (and stops).
 use dircon::gait::*;
 use dircon::sqp::{SqpSettings, Verbosity};
 use dircon::transcription::*;
@@ -24,7 +32,10 @@ fn main() {
     };
     let gp = GaitProblem::new(&model, kind, config).unwrap();
     let problem = Dircon::new(&model, gp.spec.clone()).unwrap();
-    let z0 = gp.walking_guess(&model, &problem).unwrap();
+    let mut z0 = gp.walking_guess(&model, &problem).unwrap();
+    if let Ok(seed) = std::env::var("PROBE_SEED") {
+        problem.perturb(&mut z0, seed.parse().unwrap(), dircon::plan::SEED_SCALE);
+    }
     let mut nlp = DirconNlp::new(problem);
     nlp.curvature = match std::env::var("PROBE_CURV").as_deref() {
         Ok("exact") => Curvature::Exact,
@@ -32,7 +43,8 @@ fn main() {
         Ok(t) if t.starts_with("ad") => Curvature::Adaptive {
             threshold: t[2..].parse().unwrap(),
         },
-        _ => Curvature::BlockProjected,
+        Ok("projected") => Curvature::BlockProjected,
+        _ => Curvature::default(),
     };
     if std::env::var("PROBE_SPARSE").is_ok() {
         use dircon::sqp::Nlp;
@@ -77,6 +89,7 @@ fn main() {
         let nh = nlp.hessian_structure().unwrap().len();
         let nj = nlp.jacobian_structure().len();
         let mu = vec![0.3; m];
+        println!("Hessian entries {nh}, Jacobian entries {nj}");
         let mut hv = vec![0.0; nh];
         let mut jv = vec![0.0; nj];
         let mut c = vec![0.0; m];
@@ -128,15 +141,17 @@ fn main() {
             }
         }
     }
-    let t = std::time::Instant::now();
-    let rep = nlp.equality_rank_check(&z0, 1e-9);
-    println!(
-        "rank check {:.2}s: rows {} rank {} dependent {:?}",
-        t.elapsed().as_secs_f64(),
-        rep.equality_rows,
-        rep.rank,
-        rep.dependent
-    );
+    if std::env::var("PROBE_RANK").is_ok() {
+        let t = std::time::Instant::now();
+        let rep = nlp.equality_rank_check(&z0, 1e-9);
+        println!(
+            "rank check {:.2}s: rows {} rank {} dependent {:?}",
+            t.elapsed().as_secs_f64(),
+            rep.equality_rows,
+            rep.rank,
+            rep.dependent
+        );
+    }
     let settings = SqpSettings {
         verbosity: if std::env::var("PROBE_DETAIL").is_ok() {
             Verbosity::Detailed
@@ -146,6 +161,10 @@ fn main() {
         max_iter: 150,
         ..SqpSettings::default()
     };
+    let mut settings = settings;
+    if std::env::var("PROBE_QP").as_deref() == Ok("faer") {
+        settings.qp.linear_solver = dircon::sqp::QpLinearSolver::Faer;
+    }
     let t = std::time::Instant::now();
     let out = solve(
         &mut nlp,
@@ -154,6 +173,35 @@ fn main() {
         std::env::args().any(|a| a == "cont"),
     )
     .unwrap();
+    if std::env::var("PROBE_MULT").is_ok() {
+        use dircon::sqp::Nlp;
+        let sol = &out.solution;
+        let mut rows: Vec<(f64, usize)> = sol
+            .constraint_multipliers
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (l.abs(), i))
+            .collect();
+        rows.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (l, i) in rows.iter().take(15) {
+            println!("row {l:10.3e} {:?}", nlp.constraint_name(*i));
+        }
+        let mut vars: Vec<(f64, usize)> = sol
+            .bound_multipliers
+            .iter()
+            .enumerate()
+            .map(|(j, l)| (l.abs(), j))
+            .collect();
+        vars.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (l, j) in vars.iter().take(10) {
+            println!("bound {l:10.3e} {}", nlp.problem.variable_name(*j));
+        }
+        let rep = nlp.equality_rank_check(&sol.z, 1e-7);
+        println!(
+            "rank at the solution (1e-7): {} of {}, dependent {:?}",
+            rep.rank, rep.equality_rows, rep.dependent
+        );
+    }
     println!(
         "{:?} {} iterations {:.3}s",
         out.solution.status,

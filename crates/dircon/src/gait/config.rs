@@ -23,9 +23,18 @@ pub struct GaitConfig {
     /// Minimum swing-foot heel and toe height away from lift-off and
     /// touchdown, m (0 gives the paper's problem exactly).
     pub clearance_m: f64,
-    /// How many knots next to lift-off and touchdown are exempt from the
-    /// clearance.
-    pub clearance_margin_knots: usize,
+    /// How many knots after lift-off are exempt from the clearance. Three,
+    /// not two: a swing foot made to climb the clearance within two knots
+    /// of lift-off (38 ms) drove that bound's multiplier to 2.6e4 and the
+    /// contact rows' to 4e4; the solver's endgame then cycled between two
+    /// points 1e-7 apart in violation (8 to 22 iterations lost on the
+    /// default gait, 3 of 20 seeds not converging), and the gait cost more
+    /// (objective 334.5 against 214.0). Both gaits walk in simulation.
+    pub clearance_liftoff_knots: usize,
+    /// How many knots before touchdown are exempt from the clearance (with
+    /// three here as well, the gait planned fell in simulation after 9 of
+    /// 10 cycles: the foot comes down too low too early).
+    pub clearance_touchdown_knots: usize,
     /// Torque bound of every actuated joint, N m (the paper's planner prior).
     pub torque_limit_nm: f64,
     /// Joint speed bound, rad/s.
@@ -76,7 +85,8 @@ impl Default for GaitConfig {
             friction: 0.6,
             swing_height_max_m: 0.10,
             clearance_m: 0.02,
-            clearance_margin_knots: 2,
+            clearance_liftoff_knots: 3,
+            clearance_touchdown_knots: 2,
             torque_limit_nm: 13.0,
             velocity_limit: PAPER_VELOCITY_LIMIT,
             slack_bound: 0.05,

@@ -314,7 +314,6 @@ impl GaitProblem {
 /// bound, and at least the clearance away from lift-off and touchdown.
 fn swing_bounds(c: &GaitConfig) -> Vec<FrameBound> {
     let [n0, n1, n2] = c.knots;
-    let m = c.clearance_margin_knots;
     let mut out = Vec::new();
     // (mode, swinging side, knots since lift-off at knot 0, knots to touchdown at knot 0)
     let phases = [
@@ -332,7 +331,7 @@ fn swing_bounds(c: &GaitConfig) -> Vec<FrameBound> {
                 if since == 0 || until == 0 {
                     continue; // on the ground: the contact rows hold it
                 }
-                if since >= m && until >= m {
+                if since >= c.clearance_liftoff_knots && until >= c.clearance_touchdown_knots {
                     clear.push(k);
                 } else {
                     free.push(k);

@@ -65,6 +65,9 @@ pub(crate) struct EqpData<'a> {
     pub hess_diag: &'a [usize],
     pub con_lower: &'a [f64],
     pub con_upper: &'a [f64],
+    /// The iterate's constraint multipliers: the KKT solve's starting
+    /// estimate (see [`KktSystem::solve`]).
+    pub lambda: &'a [f64],
 }
 
 /// Right-hand sides of the equality QP for an active set: row targets
@@ -117,7 +120,7 @@ pub(crate) fn solve_eqp(
             factor_with_inertia(kkt, s, data, &active, reg, w, delta).ok_or(EqpFailure::Inertia)?;
         let (r, t) = targets(s, &active, data.z, data.c, data.con_lower, data.con_upper);
         let sol = kkt
-            .solve(data.grad, &r, &t, &s.jac)
+            .solve(data.grad, &r, &t, &s.jac, Some(data.lambda))
             .ok_or(EqpFailure::Solve)?;
         s.jac.times(data.jac, &sol.d, &mut lin);
         if !active_rows_satisfied(s, data, &active, &lin) {

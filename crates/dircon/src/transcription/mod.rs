@@ -7,6 +7,7 @@ mod blocks;
 mod diagnostics;
 mod error;
 mod guess;
+mod hessian;
 mod layout;
 mod names;
 mod nlp;

@@ -2,12 +2,12 @@
 //! their Jacobian and the Hessian of the Lagrangian, block by block.
 
 use super::blocks::Block;
+use super::hessian::project_psd;
 use super::point::PointEval;
-use super::problem::{Dircon, HESSIAN_CHUNK, HessianDual};
+use super::problem::{Dircon, HessianDual};
 use super::sparsity::{BlockSparsity, detect};
 use crate::sqp::Nlp;
-use nalgebra::{DMatrix, SVector};
-use num_dual::Derivative;
+use nalgebra::DMatrix;
 
 /// One block's first-order results at a point.
 #[derive(Clone, Debug)]
@@ -63,84 +63,6 @@ impl Dircon {
         }
     }
 
-    /// Block `b`'s Hessian `sum_r mu_r d2 r / dz2` (dense, local order),
-    /// in the dual-number workspace `ev_dual` (one per thread).
-    pub(crate) fn block_hessian(
-        &self,
-        ev_dual: &mut PointEval<HessianDual>,
-        b: usize,
-        ev: &BlockEval,
-        mu: &[f64],
-    ) -> DMatrix<f64> {
-        let block = &self.blocks[b];
-        let d = block.dims;
-        let ny = d.len();
-        let nseed = 2 * d.nv;
-        let mut hy = DMatrix::<f64>::zeros(ny, ny);
-        let mut y = vec![HessianDual::from_re(0.0); ny];
-        let mut r = vec![HessianDual::from_re(0.0); block.rows()];
-        let mut jr = DMatrix::from_element(block.rows(), ny, HessianDual::from_re(0.0));
-        let mut start = 0;
-        while start < nseed {
-            for (i, yi) in y.iter_mut().enumerate() {
-                let eps = if (start..start + HESSIAN_CHUNK).contains(&i) && i < nseed {
-                    let mut e = SVector::<f64, HESSIAN_CHUNK>::zeros();
-                    e[i - start] = 1.0;
-                    Derivative::some(e)
-                } else {
-                    Derivative::none()
-                };
-                *yi = HessianDual::new(ev.y[i], eps);
-            }
-            if block.rows_at(ev_dual, &y, &mut r, &mut jr).is_err() {
-                hy.fill(f64::NAN);
-                break;
-            }
-            for (row, &m) in mu.iter().enumerate() {
-                if m == 0.0 {
-                    continue;
-                }
-                for j in 0..ny {
-                    if let Some(e) = &jr[(row, j)].eps.0 {
-                        for k in 0..HESSIAN_CHUNK.min(nseed - start) {
-                            hy[(j, start + k)] += m * e[k];
-                        }
-                    }
-                }
-            }
-            start += HESSIAN_CHUNK;
-        }
-        // Columns beyond the seeds come from symmetry; seeded pairs are
-        // averaged (they agree up to rounding).
-        for i in 0..nseed {
-            for j in 0..ny {
-                if j >= nseed {
-                    hy[(i, j)] = hy[(j, i)];
-                } else if j > i {
-                    let s = 0.5 * (hy[(i, j)] + hy[(j, i)]);
-                    hy[(i, j)] = s;
-                    hy[(j, i)] = s;
-                }
-            }
-        }
-        let mut hz = ev.a.transpose() * &hy * &ev.a;
-        let g: Vec<f64> = (0..ny)
-            .map(|j| (0..block.rows()).map(|r| mu[r] * ev.jr[(r, j)]).sum())
-            .collect();
-        block.map_curvature(&ev.z, &g, &mut hz);
-        if let Some((s, k, ds)) = block.row_scale(&ev.z) {
-            // d2 (s r) = s d2 r + ds (e_k grad^T + grad e_k^T), with grad
-            // the gradient of the unscaled mu^T r, A^T g.
-            let grad = ev.a.transpose() * nalgebra::DVector::from_column_slice(&g);
-            hz *= s;
-            for c in 0..ev.z.len() {
-                hz[(k, c)] += ds * grad[c];
-                hz[(c, k)] += ds * grad[c];
-            }
-        }
-        hz
-    }
-
     pub(crate) fn new_block_evals(&self) -> Vec<BlockEval> {
         self.blocks.iter().map(BlockEval::new).collect()
     }
@@ -166,14 +88,18 @@ pub enum Curvature {
     ObjectiveOnly,
     /// Projected while some block's residual exceeds the threshold, exact
     /// once every block nearly holds (where the exact Hessian gives fast
-    /// local convergence and projection only linear: on the gait, 117
-    /// iterations projected against 33 adaptive).
+    /// local convergence and projection only linear). On the default gait:
+    /// projected throughout, a QP failure after 121 iterations; exact
+    /// throughout, no convergence in 150; adaptive with the threshold 1e-3,
+    /// 38 iterations, and with the default 1e-2, 17 (in the iterations
+    /// between, the projected steps were all accepted in full and cut the
+    /// violation by only a tenth to a quarter each).
     Adaptive { threshold: f64 },
 }
 
 impl Default for Curvature {
     fn default() -> Self {
-        Curvature::Adaptive { threshold: 1e-3 }
+        Curvature::Adaptive { threshold: 1e-2 }
     }
 }
 
@@ -198,13 +124,13 @@ fn hessian_threads() -> usize {
 impl DirconNlp {
     pub fn new(mut problem: Dircon) -> Self {
         let mut evals = problem.new_block_evals();
-        let dual_workspaces = (0..hessian_threads())
+        let mut dual_workspaces: Vec<PointEval<HessianDual>> = (0..hessian_threads())
             .map(|_| {
                 PointEval::new(&problem.model, &problem.point_frames)
                     .expect("the problem's frames were checked when it was built")
             })
             .collect();
-        let sparsity = detect(&mut problem, &mut evals);
+        let sparsity = detect(&mut problem, &mut evals, &mut dual_workspaces[0]);
         Self {
             problem,
             curvature: Curvature::default(),
@@ -274,12 +200,13 @@ impl Nlp for DirconNlp {
 
     fn hessian_structure(&self) -> Option<Vec<(usize, usize)>> {
         let mut out = self.problem.objective.hessian_structure();
-        for b in &self.problem.blocks {
-            for i in 0..b.vars.len() {
-                for j in i..b.vars.len() {
-                    out.push((b.vars[i], b.vars[j]));
-                }
-            }
+        for (b, sp) in self.problem.blocks.iter().zip(&self.sparsity) {
+            out.extend(
+                sp.hessian
+                    .entries
+                    .iter()
+                    .map(|&(i, j)| (b.vars[i], b.vars[j])),
+            );
         }
         Some(out)
     }
@@ -352,7 +279,7 @@ impl Nlp for DirconNlp {
         }
         let nb = self.evals.len();
         let chunk = nb.div_ceil(self.dual_workspaces.len()).max(1);
-        let (problem, evals) = (&self.problem, &self.evals);
+        let (problem, evals, sparsity) = (&self.problem, &self.evals, &self.sparsity);
         let hessians: Vec<Option<DMatrix<f64>>> = std::thread::scope(|scope| {
             let handles: Vec<_> = self
                 .dual_workspaces
@@ -368,8 +295,13 @@ impl Nlp for DirconNlp {
                                 if mu.iter().all(|m| *m == 0.0) {
                                     return None;
                                 }
-                                let h = problem.block_hessian(ws, b, &evals[b], mu);
-                                Some(if project { project_psd(h) } else { h })
+                                let shape = &sparsity[b].hessian;
+                                let h = problem.block_hessian(ws, b, &evals[b], mu, shape);
+                                Some(if project {
+                                    project_psd(&h, &shape.live)
+                                } else {
+                                    h
+                                })
                             })
                             .collect::<Vec<_>>()
                     })
@@ -381,13 +313,10 @@ impl Nlp for DirconNlp {
                 .collect()
         });
         let mut k = no;
-        for (b, h) in hessians.iter().enumerate() {
-            let n = self.problem.blocks[b].vars.len();
-            for i in 0..n {
-                for j in i..n {
-                    values[k] = h.as_ref().map_or(0.0, |h| h[(i, j)]);
-                    k += 1;
-                }
+        for (h, sp) in hessians.iter().zip(&self.sparsity) {
+            for &(i, j) in &sp.hessian.entries {
+                values[k] = h.as_ref().map_or(0.0, |h| h[(i, j)]);
+                k += 1;
             }
         }
     }
@@ -410,15 +339,4 @@ impl Nlp for DirconNlp {
     fn variable_name(&self, j: usize) -> Option<String> {
         Some(self.problem.variable_name(j))
     }
-}
-
-/// The nearest positive semidefinite matrix (Frobenius norm): the
-/// eigen-decomposition with its negative eigenvalues set to zero.
-fn project_psd(h: nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
-    let eig = nalgebra::SymmetricEigen::new(h);
-    if eig.eigenvalues.iter().all(|&l| l >= 0.0) {
-        return eig.recompose();
-    }
-    let clipped = eig.eigenvalues.map(|l| l.max(0.0));
-    &eig.eigenvectors * nalgebra::DMatrix::from_diagonal(&clipped) * eig.eigenvectors.transpose()
 }

@@ -1,4 +1,4 @@
-//! The true sparsity of each block's Jacobian, found once.
+//! The true sparsity of each block's Jacobian and Hessian, found once.
 //!
 //! A block's local Jacobian is a dense `rows x vars` matrix, but many of its
 //! entries are zero whatever the point (a collocation block's position rows
@@ -7,18 +7,27 @@
 //! are not identically zero, and Clarabel's factorisations were half of the
 //! solve. An entry that is exactly zero at a generic point (pseudo-random
 //! inside the bounds) is zero everywhere but on a set of measure zero, so it
-//! is dropped. (The Hessian keeps each block's dense pattern: restricting
-//! it to the variables it touches, measured on the gait, sent the solver
-//! down another path that stalled.)
+//! is dropped.
+//!
+//! The same holds for the Hessian, sampled with generic multipliers: its
+//! dual passes seed only the point inputs with curvature, and it keeps the
+//! entries that are not identically zero plus the dense square of its live
+//! variables (where a projected block fills in). On the gait: 150,144
+//! Hessian entries when every pair of a block's variables was kept, 96,938
+//! now (the inputs `u` enter linearly and drop out; a foot's kinematics
+//! touch only the pitch and that leg's joints).
 
+use super::hessian::HessianShape;
 use super::nlp::BlockEval;
-use super::problem::Dircon;
+use super::point::PointEval;
+use super::problem::{Dircon, HessianDual};
 
 /// What one block keeps.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockSparsity {
     /// Local (row, var) Jacobian entries, row by row.
     pub jacobian: Vec<(usize, usize)>,
+    pub hessian: HessianShape,
 }
 
 /// A number in [0, 1) that depends on `i` in no regular way (the golden
@@ -43,8 +52,12 @@ fn generic_point(p: &Dircon) -> Vec<f64> {
         .collect()
 }
 
-/// Finds every block's sparsity.
-pub(crate) fn detect(p: &mut Dircon, evals: &mut [BlockEval]) -> Vec<BlockSparsity> {
+/// Finds every block's sparsity (`ws`: a dual-number workspace).
+pub(crate) fn detect(
+    p: &mut Dircon,
+    evals: &mut [BlockEval],
+    ws: &mut PointEval<HessianDual>,
+) -> Vec<BlockSparsity> {
     let z = generic_point(p);
     let mut out = Vec::with_capacity(evals.len());
     for (b, ev) in evals.iter_mut().enumerate() {
@@ -59,7 +72,45 @@ pub(crate) fn detect(p: &mut Dircon, evals: &mut [BlockEval]) -> Vec<BlockSparsi
                 }
             }
         }
-        out.push(BlockSparsity { jacobian });
+        let hessian = hessian_shape(p, b, ev, ws);
+        out.push(BlockSparsity { jacobian, hessian });
     }
     out
+}
+
+/// Block `b`'s Hessian shape, from its dense one at the point of `ev`.
+fn hessian_shape(
+    p: &Dircon,
+    b: usize,
+    ev: &BlockEval,
+    ws: &mut PointEval<HessianDual>,
+) -> HessianShape {
+    let dense = HessianShape::dense(&p.blocks[b]);
+    let mu: Vec<f64> = (0..ev.r.len()).map(|r| 0.5 + scatter(r + 31 * b)).collect();
+    let hy = p.point_hessian(ws, b, &ev.y, &mu, &dense.seeds);
+    let nonzero_row = |h: &nalgebra::DMatrix<f64>, i: usize| h.row(i).iter().any(|&x| x != 0.0);
+    let seeds = dense
+        .seeds
+        .iter()
+        .copied()
+        .filter(|&i| nonzero_row(&hy, i))
+        .collect();
+    let core = p.curvature_in_z(b, ev, &mu, &hy);
+    let live: Vec<usize> = (0..core.nrows())
+        .filter(|&i| nonzero_row(&core, i))
+        .collect();
+    let mut full = core;
+    p.add_row_scale_arrow(b, ev, &mu, &mut full);
+    let mut is_live = vec![false; full.nrows()];
+    live.iter().for_each(|&i| is_live[i] = true);
+    let entries = dense
+        .entries
+        .into_iter()
+        .filter(|&(i, j)| (is_live[i] && is_live[j]) || full[(i, j)] != 0.0)
+        .collect();
+    HessianShape {
+        seeds,
+        live,
+        entries,
+    }
 }

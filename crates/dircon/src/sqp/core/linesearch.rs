@@ -482,7 +482,7 @@ impl Run<'_> {
             &self.con_lower,
             &self.con_upper,
         );
-        let sol = kkt.solve(&self.it.grad, &r, &t, &self.s.jac);
+        let sol = kkt.solve(&self.it.grad, &r, &t, &self.s.jac, Some(&step.lambda));
         sw.stop_into(&mut self.info.linalg_time);
         let Some(sol) = sol else {
             return Ok(None);

@@ -43,7 +43,7 @@ impl Run<'_> {
         let zeros_n = vec![0.0; s.n];
         let solution = kkt
             .factor(&w, &self.it.jac, &s.jac, &active)
-            .and_then(|_| kkt.solve(&self.it.grad, &zeros_m, &zeros_n, &s.jac));
+            .and_then(|_| kkt.solve(&self.it.grad, &zeros_m, &zeros_n, &s.jac, None));
         sw.stop_into(&mut self.info.linalg_time);
         let Some(sol) = solution else {
             log.message(

@@ -188,6 +188,7 @@ impl Run<'_> {
             hess_diag: &self.solver.hess_pattern.diag_slot,
             con_lower: &self.con_lower,
             con_upper: &self.con_upper,
+            lambda: &self.it.lambda,
         };
         let result = solve_eqp(
             &mut self.solver.kkt,
