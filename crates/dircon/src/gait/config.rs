@@ -26,10 +26,11 @@ pub struct GaitConfig {
     /// How many knots after lift-off are exempt from the clearance. Three,
     /// not two: a swing foot made to climb the clearance within two knots
     /// of lift-off (38 ms) drove that bound's multiplier to 2.6e4 and the
-    /// contact rows' to 4e4; the solver's endgame then cycled between two
-    /// points 1e-7 apart in violation (8 to 22 iterations lost on the
-    /// default gait, 3 of 20 seeds not converging), and the gait cost more
-    /// (objective 334.5 against 214.0). Both gaits walk in simulation.
+    /// contact rows' to 4e4 (1.3e4 at most with three); the solver's
+    /// endgame then cycled between two points 1e-7 apart in violation (8
+    /// to 22 iterations lost on the default gait, 3 of 20 seeds not
+    /// converging), and the gait cost more (objective 334.5 against
+    /// 214.0). Both gaits walk in simulation (BENCHMARKS.md).
     pub clearance_liftoff_knots: usize,
     /// How many knots before touchdown are exempt from the clearance (with
     /// three here as well, the gait planned fell in simulation after 9 of

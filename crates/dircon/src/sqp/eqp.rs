@@ -115,17 +115,23 @@ pub(crate) fn solve_eqp(
     let mut lin = vec![0.0; s.m];
     let mut changes = 0;
     let mut delta = delta_start;
+    kkt.reset_row_regularization();
     for round in 0..=settings.max_active_set_changes {
-        delta =
-            factor_with_inertia(kkt, s, data, &active, reg, w, delta).ok_or(EqpFailure::Inertia)?;
-        let (r, t) = targets(s, &active, data.z, data.c, data.con_lower, data.con_upper);
-        let sol = kkt
-            .solve(data.grad, &r, &t, &s.jac, Some(data.lambda))
-            .ok_or(EqpFailure::Solve)?;
-        s.jac.times(data.jac, &sol.d, &mut lin);
-        if !active_rows_satisfied(s, data, &active, &lin) {
-            return Err(EqpFailure::ActiveRows);
-        }
+        let sol = loop {
+            delta = factor_with_inertia(kkt, s, data, &active, reg, w, delta)
+                .ok_or(EqpFailure::Inertia)?;
+            let (r, t) = targets(s, &active, data.z, data.c, data.con_lower, data.con_upper);
+            let sol = kkt
+                .solve(data.grad, &r, &t, &s.jac, Some(data.lambda))
+                .ok_or(EqpFailure::Solve)?;
+            s.jac.times(data.jac, &sol.d, &mut lin);
+            if active_rows_satisfied(s, data, &active, &lin) {
+                break sol;
+            }
+            if !kkt.tighten_row_regularization() {
+                return Err(EqpFailure::ActiveRows);
+            }
+        };
         changes = correct_active_set(s, data, &sol, &lin, &mut active);
         if changes == 0 {
             let KktSolution { d, y, mu } = sol;

@@ -28,6 +28,9 @@ use super::qp::{Active, ActiveSet};
 /// Regularisation of active rows.
 const DELTA_C: f64 = 1e-9;
 
+/// The tighter regularisation of [`KktSystem::tighten_row_regularization`].
+const DELTA_C_TIGHT: f64 = 1e-13;
+
 /// At most this many refinement steps per solve (each one triangular solve
 /// and one product with the matrix).
 const MAX_REFINEMENT_STEPS: usize = 10;
@@ -61,6 +64,8 @@ pub(crate) struct KktSystem {
     active_row: Vec<bool>,
     scratch: Vec<f64>,
     resid: Vec<f64>,
+    /// `D` of the active rows.
+    delta_c: f64,
 }
 
 /// Solution of one KKT solve.
@@ -113,6 +118,7 @@ impl KktSystem {
             active_row: vec![false; m],
             scratch: vec![0.0; n + m],
             resid: vec![0.0; n + m],
+            delta_c: DELTA_C,
             hess_csc: hess.csc.clone(),
             pattern,
         })
@@ -164,7 +170,7 @@ impl KktSystem {
         for i in 0..m {
             let slot = self.con_diag[i];
             if self.active_row[i] {
-                self.values[slot] = -DELTA_C;
+                self.values[slot] = -self.delta_c;
                 self.exact[slot] = 0.0;
             } else {
                 self.values[slot] = -1.0;
@@ -172,6 +178,22 @@ impl KktSystem {
             }
         }
         self.factor.ldlt(&self.values, 1e-14)
+    }
+
+    /// Switches the next factorisations to a far smaller regularisation of
+    /// the active rows; `false` if it already is. For active rows that are
+    /// nearly dependent but consistent (the first QPs' active sets on the
+    /// gait): `D = 1e-9` leaves their residual near 1e-5, which refinement
+    /// cannot remove (measured), and the shortcut then gave up.
+    pub fn tighten_row_regularization(&mut self) -> bool {
+        let loose = self.delta_c > DELTA_C_TIGHT;
+        self.delta_c = DELTA_C_TIGHT;
+        loose
+    }
+
+    /// Back to the default regularisation of the active rows.
+    pub fn reset_row_regularization(&mut self) {
+        self.delta_c = DELTA_C;
     }
 
     /// Expected inertia for a well-posed system.
