@@ -211,7 +211,8 @@ impl KktSystem {
     /// which does not: refinement's relative accuracy then becomes an
     /// absolute accuracy that shrinks with the KKT error, and a few steps
     /// suffice where, near the gait's solution, ten left the residual at
-    /// 1e-8 of `|g|` (measured).
+    /// 1e-8 of the right-hand side, contracting by a tenth a step
+    /// (measured).
     pub fn solve(
         &mut self,
         g: &[f64],
@@ -289,13 +290,14 @@ impl KktSystem {
     }
 
     /// Iterative refinement of `x` against the unregularised matrix, until
-    /// the residual is at rounding level or stops shrinking. Why more than
-    /// a fixed step or two: near the gait's solution a few active rows are
-    /// nearly dependent (condition about 1e8), refinement then contracts
-    /// slowly, and the inexact steps left a floor in the stationarity near
-    /// 1e-6, the tolerance itself (measured on the default gait and seeds
-    /// 1-20: with two steps 6 of 20 seeds converged and the default gait
-    /// only just, at 8.8e-7; refined this way, 19 of 20 and 4.4e-7).
+    /// the residual is at rounding level or a step shrinks it by less than
+    /// half. Why more than a fixed step or two: near the gait's solution a
+    /// few active rows are nearly dependent (condition about 1e8), and with
+    /// two steps (and the unshifted right-hand side) the inexact steps left
+    /// a floor in the stationarity near 1e-6, the tolerance itself
+    /// (measured on the old default gait and seeds 1-20: 6 of 20 seeds
+    /// converged and the default gait only just, at 8.8e-7; refined until
+    /// the residual stopped shrinking, 19 of 20 and 4.4e-7).
     fn refine(&mut self, rhs: &[f64], x: &mut [f64]) -> Option<()> {
         let floor = 1e-15 * (1.0 + norm_inf(rhs));
         let mut last = f64::INFINITY;
