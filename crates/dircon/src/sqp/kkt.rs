@@ -290,16 +290,19 @@ impl KktSystem {
     }
 
     /// Iterative refinement of `x` against the unregularised matrix, until
-    /// the residual is at rounding level or a step shrinks it by less than
-    /// half. Why more than a fixed step or two: near the gait's solution a
-    /// few active rows are nearly dependent (condition about 1e8), and with
-    /// two steps (and the unshifted right-hand side) the inexact steps left
-    /// a floor in the stationarity near 1e-6, the tolerance itself
-    /// (measured on the old default gait and seeds 1-20: 6 of 20 seeds
-    /// converged and the default gait only just, at 8.8e-7; refined until
-    /// the residual stopped shrinking, 19 of 20 and 4.4e-7).
+    /// the residual is below 1e-10 of the right-hand side (which, shifted
+    /// by the multiplier estimate, vanishes at a solution; 1e-15 took a
+    /// third more of faer's time on the default gait for the same iterates)
+    /// or a step shrinks it by less than half. Why more than a fixed step
+    /// or two: near the gait's solution a few active rows are nearly
+    /// dependent (condition about 1e8), and with two steps (and the
+    /// unshifted right-hand side) the inexact steps left a floor in the
+    /// stationarity near 1e-6, the tolerance itself (measured on the old
+    /// default gait and seeds 1-20: 6 of 20 seeds converged and the default
+    /// gait only just, at 8.8e-7; refined until the residual stopped
+    /// shrinking, 19 of 20 and 4.4e-7).
     fn refine(&mut self, rhs: &[f64], x: &mut [f64]) -> Option<()> {
-        let floor = 1e-15 * (1.0 + norm_inf(rhs));
+        let floor = 1e-10 * (1.0 + norm_inf(rhs));
         let mut last = f64::INFINITY;
         for _ in 0..MAX_REFINEMENT_STEPS {
             self.residual(rhs, x);

@@ -30,9 +30,27 @@ impl CscBuilder {
     }
 
     /// Sorts and merges; returns the pattern and, for every handle, its slot.
+    /// The handles are bucketed by column first (a counting sort), then
+    /// sorted by row within each column: on the gait, one comparison sort
+    /// of all of them was nearly half of the solver's set-up (callgrind:
+    /// 483 million instructions in `SqpSolver::new` then, 262 million now).
     pub fn build(self, nrows: usize, ncols: usize) -> (CscPattern, Vec<usize>) {
-        let mut order: Vec<usize> = (0..self.entries.len()).collect();
-        order.sort_unstable_by_key(|&k| self.entries[k]);
+        let mut start = vec![0usize; ncols + 1];
+        for &(col, _) in &self.entries {
+            start[col + 1] += 1;
+        }
+        for j in 0..ncols {
+            start[j + 1] += start[j];
+        }
+        let mut next = start.clone();
+        let mut order = vec![0usize; self.entries.len()];
+        for (k, &(col, _)) in self.entries.iter().enumerate() {
+            order[next[col]] = k;
+            next[col] += 1;
+        }
+        for j in 0..ncols {
+            order[start[j]..start[j + 1]].sort_unstable_by_key(|&k| self.entries[k].1);
+        }
         let mut slots = vec![0; self.entries.len()];
         let mut colptr = vec![0usize; ncols + 1];
         let mut rowval = Vec::with_capacity(self.entries.len());
