@@ -152,7 +152,7 @@ fn main() {
             rep.dependent
         );
     }
-    let settings = SqpSettings {
+    let mut settings = SqpSettings {
         verbosity: if std::env::var("PROBE_DETAIL").is_ok() {
             Verbosity::Detailed
         } else {
@@ -161,7 +161,6 @@ fn main() {
         max_iter: 150,
         ..SqpSettings::default()
     };
-    let mut settings = settings;
     if std::env::var("PROBE_QP").as_deref() == Ok("faer") {
         settings.qp.linear_solver = dircon::sqp::QpLinearSolver::Faer;
     }
@@ -176,25 +175,11 @@ fn main() {
     if std::env::var("PROBE_MULT").is_ok() {
         use dircon::sqp::Nlp;
         let sol = &out.solution;
-        let mut rows: Vec<(f64, usize)> = sol
-            .constraint_multipliers
-            .iter()
-            .enumerate()
-            .map(|(i, l)| (l.abs(), i))
-            .collect();
-        rows.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (l, i) in rows.iter().take(15) {
-            println!("row {l:10.3e} {:?}", nlp.constraint_name(*i));
+        for (l, i) in largest(&sol.constraint_multipliers, 15) {
+            println!("row {l:10.3e} {:?}", nlp.constraint_name(i));
         }
-        let mut vars: Vec<(f64, usize)> = sol
-            .bound_multipliers
-            .iter()
-            .enumerate()
-            .map(|(j, l)| (l.abs(), j))
-            .collect();
-        vars.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (l, j) in vars.iter().take(10) {
-            println!("bound {l:10.3e} {}", nlp.problem.variable_name(*j));
+        for (l, j) in largest(&sol.bound_multipliers, 10) {
+            println!("bound {l:10.3e} {}", nlp.problem.variable_name(j));
         }
         let rep = nlp.equality_rank_check(&sol.z, 1e-7);
         println!(
@@ -208,4 +193,12 @@ fn main() {
         out.iterations(),
         t.elapsed().as_secs_f64()
     );
+}
+
+/// The `count` entries of `x` largest in magnitude, with their indices.
+fn largest(x: &[f64], count: usize) -> Vec<(f64, usize)> {
+    let mut v: Vec<(f64, usize)> = x.iter().enumerate().map(|(i, l)| (l.abs(), i)).collect();
+    v.sort_by(|a, b| b.0.total_cmp(&a.0));
+    v.truncate(count);
+    v
 }
