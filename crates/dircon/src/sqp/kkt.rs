@@ -235,15 +235,15 @@ impl KktSystem {
         pattern.times(&self.jac_full, &tv, &mut jt);
         // J' y0 on the active rows.
         let mut y_start = vec![0.0; m];
+        let mut jty = vec![0.0; n];
         if let Some(y0) = y0 {
             for i in 0..m {
                 if self.active_row[i] {
                     y_start[i] = y0[i];
                 }
             }
+            pattern.add_transpose_times(&self.jac_full, &y_start, &mut jty);
         }
-        let mut jty = vec![0.0; n];
-        pattern.add_transpose_times(&self.jac_full, &y_start, &mut jty);
         let mut rhs = vec![0.0; n + m];
         for j in 0..n {
             rhs[j] = if self.fixed[j] {

@@ -116,8 +116,9 @@ impl Dircon {
         shape: &HessianShape,
     ) -> DMatrix<f64> {
         let hy = self.point_hessian(ev_dual, b, &ev.y, mu, &shape.seeds);
-        let mut hz = self.curvature_in_z(b, ev, mu, &hy);
-        self.add_row_scale_arrow(b, ev, mu, &mut hz);
+        let g = point_gradient(ev, mu);
+        let mut hz = self.curvature_in_z(b, ev, &g, &hy);
+        self.add_row_scale_arrow(b, ev, &g, &mut hz);
         hz
     }
 
@@ -125,16 +126,17 @@ impl Dircon {
     /// carried to the block's variables, with the map's own and the row
     /// scale `s`, but not the row scale's first-order term (an arrow
     /// through the time step). What [`HessianShape::live`] is found from.
+    /// `g` is [`point_gradient`].
     pub(crate) fn curvature_in_z(
         &self,
         b: usize,
         ev: &BlockEval,
-        mu: &[f64],
+        g: &[f64],
         hy: &DMatrix<f64>,
     ) -> DMatrix<f64> {
         let block = &self.blocks[b];
         let mut hz = congruence(&ev.a, hy);
-        block.map_curvature(&ev.z, &point_gradient(ev, mu), &mut hz);
+        block.map_curvature(&ev.z, g, &mut hz);
         if let Some((s, _, _)) = block.row_scale(&ev.z) {
             hz *= s;
         }
@@ -142,17 +144,17 @@ impl Dircon {
     }
 
     /// The row scale's arrow: `d2 (s r) = s d2 r + ds (e_k grad^T + grad
-    /// e_k^T)`, with grad the gradient of the unscaled `mu^T r`, `A^T g`.
+    /// e_k^T)`, with grad the gradient of the unscaled `mu^T r`, `A^T g`
+    /// (`g` is [`point_gradient`]).
     pub(crate) fn add_row_scale_arrow(
         &self,
         b: usize,
         ev: &BlockEval,
-        mu: &[f64],
+        g: &[f64],
         hz: &mut DMatrix<f64>,
     ) {
         if let Some((_, k, ds)) = self.blocks[b].row_scale(&ev.z) {
-            let g = DVector::from_vec(point_gradient(ev, mu));
-            let grad = ev.a.transpose() * g;
+            let grad = ev.a.transpose() * DVector::from_column_slice(g);
             for c in 0..ev.z.len() {
                 hz[(k, c)] += ds * grad[c];
                 hz[(c, k)] += ds * grad[c];
@@ -162,7 +164,7 @@ impl Dircon {
 }
 
 /// `g = R^T mu`: the gradient of `mu^T r` in the point inputs.
-fn point_gradient(ev: &BlockEval, mu: &[f64]) -> Vec<f64> {
+pub(crate) fn point_gradient(ev: &BlockEval, mu: &[f64]) -> Vec<f64> {
     (0..ev.y.len())
         .map(|j| mu.iter().enumerate().map(|(r, m)| m * ev.jr[(r, j)]).sum())
         .collect()

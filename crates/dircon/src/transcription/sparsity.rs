@@ -17,7 +17,7 @@
 //! now (the inputs `u` enter linearly and drop out; a foot's kinematics
 //! touch only the pitch and that leg's joints).
 
-use super::hessian::HessianShape;
+use super::hessian::{HessianShape, point_gradient};
 use super::nlp::BlockEval;
 use super::point::PointEval;
 use super::problem::{Dircon, HessianDual};
@@ -95,12 +95,13 @@ fn hessian_shape(
         .copied()
         .filter(|&i| nonzero_row(&hy, i))
         .collect();
-    let core = p.curvature_in_z(b, ev, &mu, &hy);
+    let g = point_gradient(ev, &mu);
+    let core = p.curvature_in_z(b, ev, &g, &hy);
     let live: Vec<usize> = (0..core.nrows())
         .filter(|&i| nonzero_row(&core, i))
         .collect();
     let mut full = core;
-    p.add_row_scale_arrow(b, ev, &mu, &mut full);
+    p.add_row_scale_arrow(b, ev, &g, &mut full);
     let mut is_live = vec![false; full.nrows()];
     live.iter().for_each(|&i| is_live[i] = true);
     let entries = dense
