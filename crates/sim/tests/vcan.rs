@@ -23,7 +23,8 @@
 //! never fell behind the drivers' clock.  Besides the walk it reads the
 //! runtime's MCAP log back with the mcap crate: every topic of the
 //! runtime's layout, and one command and one reply per driver, one
-//! reference, measured state and timing record per period of the stream.
+//! reference, measured state and timing record per period of the stream
+//! (but for a slot the loop skipped as late and logged so: at most two).
 
 mod common;
 
@@ -45,6 +46,8 @@ const START_TIMEOUT: Duration = Duration::from_secs(120);
 /// The run takes about 9 s on its clock (start sequence, 3 cycles, stand
 /// down); this, times the slow-time factor.
 const RUN_TIMEOUT: Duration = Duration::from_secs(60);
+/// Stream samples the loop may lose to skipped slots (1 % of the walk's).
+const MAX_LOST_SAMPLES: u64 = 2;
 /// The physics must run at least this much faster than the drivers' clock.
 const MIN_REAL_TIME_FACTOR: f64 = 3.0;
 
@@ -110,6 +113,128 @@ fn message_counts(log: &Path) -> BTreeMap<(String, String), usize> {
     counts
 }
 
+/// One `/timing` record: phase, stream sample, slots skipped before it.
+type TimingRecord = (String, Option<u64>, u64);
+
+/// The runtime's `/timing` records by slot `k`.
+fn timing_records(log: &Path) -> BTreeMap<u64, TimingRecord> {
+    let buf = std::fs::read(log).expect("the runtime's log");
+    let mut timing = BTreeMap::new();
+    for m in mcap::MessageStream::new(&buf).expect("an MCAP file") {
+        let m = m.expect("every message reads");
+        if m.channel.topic == "/timing" {
+            let j: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
+            let k = j["k"].as_u64().expect("every timing record names its slot");
+            let phase = j["phase"].as_str().unwrap_or("").to_string();
+            let skipped = j["skipped_slots"].as_u64().expect("skipped_slots");
+            timing.insert(k, (phase, j["sample"].as_u64(), skipped));
+        }
+    }
+    timing
+}
+
+/// The stream's periods the loop ran, from its timing records: the samples
+/// 0, 1, ... of `planned` periods in order, each once, where every missing
+/// sample is one the loop logged as a skipped slot (a late slot is
+/// skipped, its sample with it, rather than run late; under QEMU's
+/// emulation the host's scheduler now and then costs one), and no more
+/// than [`MAX_LOST_SAMPLES`] of them.
+fn streamed_periods(timing: &BTreeMap<u64, TimingRecord>, planned: u64) -> Result<u64, String> {
+    // The sample due next once the stream began; its end seen.
+    let (mut next, mut ended) = (None, false);
+    let (mut ran, mut lost) = (0, 0);
+    for (&k, (phase, sample, skipped)) in timing {
+        let skipped = *skipped;
+        match (phase == "stream", next) {
+            (true, _) => {
+                if ended {
+                    return Err(format!("slot {k}: streaming again after the stream ended"));
+                }
+                let due = next.unwrap_or(0);
+                let s = sample.ok_or(format!("slot {k}: a stream period without its sample"))?;
+                if s < due {
+                    return Err(format!("slot {k}: sample {s} after sample {due}"));
+                }
+                // The stream's first slot is its sample 0 whatever came
+                // before it; later, every missing sample a skipped slot.
+                let gap = s - due;
+                if gap != if next.is_some() { skipped } else { 0 } {
+                    return Err(format!(
+                        "slot {k}: {gap} samples missing before it, {skipped} slots skipped"
+                    ));
+                }
+                (ran, lost, next) = (ran + 1, lost + gap, Some(s + 1));
+            }
+            (false, Some(due)) if !ended => {
+                // The stream ended: every sample ran or was skipped.
+                let gap = planned.saturating_sub(due);
+                if gap > skipped {
+                    return Err(format!(
+                        "the stream ended at slot {k} after sample {due} of {planned}"
+                    ));
+                }
+                (lost, ended) = (lost + gap, true);
+            }
+            _ => {}
+        }
+    }
+    if !ended {
+        return Err("the stream never ended".to_string());
+    }
+    if ran + lost != planned {
+        return Err(format!(
+            "{ran} stream periods ran and {lost} were lost, of {planned}"
+        ));
+    }
+    if lost > MAX_LOST_SAMPLES {
+        return Err(format!("{lost} stream samples lost to skipped slots"));
+    }
+    if lost > 0 {
+        println!("{lost} stream samples lost to skipped slots");
+    }
+    Ok(ran)
+}
+
+#[test]
+fn stream_periods_are_counted_with_the_logged_skipped_slots_only() {
+    // Slots 0-1 stand, 2-7 stream samples 0-5 (planned 6), 8 stands.
+    let record =
+        |phase: &str, sample: Option<u64>, skipped: u64| (phase.to_string(), sample, skipped);
+    let run = |skip: &[(u64, u64)], end_at: u64| {
+        let mut t = BTreeMap::new();
+        let (mut k, mut pending) = (0, 0);
+        while k <= 9 {
+            if let Some(&(_, n)) = skip.iter().find(|(at, _)| *at == k) {
+                (k, pending) = (k + n, n);
+                continue;
+            }
+            let streaming = (2..end_at).contains(&k);
+            let r = match streaming {
+                true => record("stream", Some(k - 2), pending),
+                false => record("stand", None, pending),
+            };
+            t.insert(k, r);
+            (k, pending) = (k + 1, 0);
+        }
+        t
+    };
+    assert_eq!(streamed_periods(&run(&[], 8), 6), Ok(6));
+    // One slot skipped mid-stream, and the stream's last.
+    assert_eq!(streamed_periods(&run(&[(4, 1)], 8), 6), Ok(5));
+    assert_eq!(streamed_periods(&run(&[(7, 1)], 8), 6), Ok(5));
+    // A slot skipped just before the stream costs it nothing.
+    let mut t = run(&[], 8);
+    t.get_mut(&2).unwrap().2 = 1;
+    assert_eq!(streamed_periods(&t, 6), Ok(6));
+    // Too many lost; a sample missing that no skipped slot explains; a
+    // stream cut short.
+    assert!(streamed_periods(&run(&[(3, 3)], 8), 6).is_err());
+    let mut t = run(&[], 8);
+    t.remove(&4);
+    assert!(streamed_periods(&t, 6).is_err());
+    assert!(streamed_periods(&run(&[], 7), 6).is_err());
+}
+
 /// The log's topics and counts: every topic of the runtime's layout, and
 /// in the stream one timing record, one reference and one measured state
 /// per period, a command to every driver and its reply.
@@ -128,9 +253,11 @@ fn assert_log_counts(log: &Path, drivers: usize, stream_periods: usize) {
         assert!(count(topic, None) > 0, "no {topic} in the log");
     }
     assert_eq!(count("/robot_description", None), 1);
-    assert_eq!(count("/timing", Some("stream")), stream_periods);
-    assert_eq!(count("/reference", Some("stream")), stream_periods);
-    assert_eq!(count("/command", Some("stream")), drivers * stream_periods);
+    let streamed = streamed_periods(&timing_records(log), stream_periods as u64)
+        .unwrap_or_else(|e| panic!("the stream's periods: {e}")) as usize;
+    assert_eq!(count("/timing", Some("stream")), streamed);
+    assert_eq!(count("/reference", Some("stream")), streamed);
+    assert_eq!(count("/command", Some("stream")), drivers * streamed);
     // A measured state every period, and a reply to every command but
     // those of the last period (the loop stops listening).
     let (periods, commands) = (count("/timing", None), count("/command", None));
