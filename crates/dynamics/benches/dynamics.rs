@@ -53,6 +53,31 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model) {
             black_box(dd.dtau_dq[(0, 0)])
         })
     });
+    // The planner's Hessians run these derivatives over dual numbers of
+    // nine directions (`dircon::transcription::HessianDual`): one pass as
+    // its first, the first nine coordinates of q seeded, v and a plain.
+    type Dual9 = num_dual::DualSVec64<9>;
+    let dual_model = model.cast::<Dual9>();
+    let mut dual_data = Data::new(&dual_model);
+    let qd: Vec<Dual9> = q
+        .iter()
+        .enumerate()
+        .map(|(k, &re)| match k < 9 {
+            true => Dual9::new(
+                re,
+                num_dual::Derivative::some(nalgebra::SVector::ith(k, 1.0)),
+            ),
+            false => Dual9::from_re(re),
+        })
+        .collect();
+    let plain = |x: &[f64]| -> Vec<Dual9> { x.iter().map(|&x| Dual9::from_re(x)).collect() };
+    let (vd, ad) = (plain(&v), plain(&a));
+    c.bench_function(&format!("{label}/rnea_derivatives_over_dual9"), |b| {
+        b.iter(|| {
+            rnea_derivatives(&dual_model, &mut dual_data, &qd, &vd, &ad, None).unwrap();
+            black_box(dual_data.dtau_dq[(0, 0)].re)
+        })
+    });
 }
 
 fn benches(c: &mut Criterion) {

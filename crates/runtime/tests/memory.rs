@@ -4,8 +4,8 @@
 
 mod common;
 
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use canbus::{BusMap, MemoryHub};
@@ -35,7 +35,13 @@ struct Run {
     observed: Observed,
 }
 
+/// One run at a time: each is a 100 Hz loop with its drivers' threads, and
+/// nine of them side by side on a two-core machine starve one another
+/// into watchdog faults (seen once in a full `cargo test`).
+static ONE_RUN_AT_A_TIME: Mutex<()> = Mutex::new(());
+
 fn run(cycles: u32, extra: &[&str], fault: FaultPlan, trigger: Trigger) -> Run {
+    let _alone = ONE_RUN_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let map = bus_map();
     let dir = temp_dir("memory");
     let traj = write(&dir, "trajectory.csv", &gait_csv(&map));
@@ -129,7 +135,12 @@ fn knee(map: &BusMap) -> usize {
 #[test]
 fn two_cycles_stream_one_command_per_driver_per_period() {
     let r = run(2, &[], FaultPlan::NONE, Trigger::None);
-    assert_eq!(r.result.outcome, Outcome::Completed);
+    assert_eq!(
+        r.result.outcome,
+        Outcome::Completed,
+        "first fault {:?}",
+        r.result.first_fault
+    );
     assert_eq!(r.result.exit_code(), 0);
     assert_start_and_end_in_order(&r.map, &r.seen);
     let (periods, skipped) = assert_stream_matches_plan(&r.map, &r.plan, &r.log);

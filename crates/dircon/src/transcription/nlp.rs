@@ -278,39 +278,45 @@ impl Nlp for DirconNlp {
             row += ev.r.len();
         }
         let nb = self.evals.len();
-        let chunk = nb.div_ceil(self.dual_workspaces.len()).max(1);
+        let threads = self.dual_workspaces.len().max(1);
         let (problem, evals, sparsity) = (&self.problem, &self.evals, &self.sparsity);
-        let hessians: Vec<Option<DMatrix<f64>>> = std::thread::scope(|scope| {
+        // Thread `t` takes blocks `t, t + threads, ...`: the blocks come in
+        // runs of one kind (a mode's dynamics, then its collocation, ...),
+        // whose costs differ severalfold, so contiguous halves would not
+        // balance.
+        let mut hessians: Vec<Option<DMatrix<f64>>> = vec![None; nb];
+        std::thread::scope(|scope| {
             let handles: Vec<_> = self
                 .dual_workspaces
                 .iter_mut()
                 .enumerate()
                 .map(|(t, ws)| {
-                    let range = (t * chunk).min(nb)..((t + 1) * chunk).min(nb);
                     let rows = &rows;
                     scope.spawn(move || {
-                        range
+                        (t..nb)
+                            .step_by(threads)
                             .map(|b| {
                                 let mu = &lambda[rows[b].clone()];
                                 if mu.iter().all(|m| *m == 0.0) {
-                                    return None;
+                                    return (b, None);
                                 }
                                 let shape = &sparsity[b].hessian;
                                 let h = problem.block_hessian(ws, b, &evals[b], mu, shape);
-                                Some(if project {
-                                    project_psd(&h, &shape.live)
-                                } else {
-                                    h
-                                })
+                                let h = match project {
+                                    true => project_psd(&h, &shape.live),
+                                    false => h,
+                                };
+                                (b, Some(h))
                             })
                             .collect::<Vec<_>>()
                     })
                 })
                 .collect();
-            handles
-                .into_iter()
-                .flat_map(|h| h.join().expect("a Hessian thread panicked"))
-                .collect()
+            for handle in handles {
+                for (b, h) in handle.join().expect("a Hessian thread panicked") {
+                    hessians[b] = h;
+                }
+            }
         });
         let mut k = no;
         for (h, sp) in hessians.iter().zip(&self.sparsity) {

@@ -4,6 +4,7 @@ use super::kinematics::{placements, propagate_motion};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
+use crate::spatial::small::cross3;
 use crate::spatial::{Motion, Scalar};
 use nalgebra::{DMatrix, Vector3};
 
@@ -25,7 +26,7 @@ pub fn center_of_mass<T: Scalar>(
         let o = &data.o_m_i[i];
         mc += o.act_point(&y.com) * y.mass;
         let vi = &data.v[i];
-        mv += o.rotation * (vi.linear + vi.angular.cross(&y.com)) * y.mass;
+        mv += o.rotation * (vi.linear + cross3(&vi.angular, &y.com)) * y.mass;
     }
     let m = model.total_mass();
     data.com = mc / m;
@@ -55,7 +56,7 @@ pub fn jacobian_center_of_mass<'d, T: Scalar>(
             let ja = &model.joints[a];
             for col in 0..ja.kind.nv() {
                 let o_s = ja.kind.subspace_column_through(col, &data.o_m_i[a]);
-                let lin = (o_s.linear + o_s.angular.cross(&c)) * w;
+                let lin = (o_s.linear + cross3(&o_s.angular, &c)) * w;
                 for r in 0..3 {
                     data.jacobian_com[(r, ja.idx_v + col)] += lin[r];
                 }

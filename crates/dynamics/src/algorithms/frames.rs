@@ -8,6 +8,7 @@ use super::kinematics::placements;
 use crate::data::Data;
 use crate::error::{DynamicsError, Result};
 use crate::model::Model;
+use crate::spatial::small::cross3;
 use crate::spatial::{Motion, Scalar, Se3};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -71,7 +72,7 @@ pub fn frame_kinematics<T: Scalar>(
         None => (Motion::zero(), Motion::zero()),
     };
     let r = o_m_f.rotation;
-    let classical = af.linear + vf.angular.cross(&vf.linear);
+    let classical = af.linear + cross3(&vf.angular, &vf.linear);
     Ok(FrameKinematics {
         position: o_m_f.translation,
         rotation: r,
@@ -97,7 +98,7 @@ pub fn frame_jacobian<'d, T: Scalar>(
         let jk = &model.joints[k];
         for c in 0..jk.kind.nv() {
             let o_s = jk.kind.subspace_column_through(c, &data.o_m_i[k]);
-            let lin = o_s.linear + o_s.angular.cross(&p);
+            let lin = o_s.linear + cross3(&o_s.angular, &p);
             let col = jk.idx_v + c;
             for r in 0..3 {
                 data.jacobian[(r, col)] = lin[r];

@@ -24,6 +24,7 @@ use crate::data::Data;
 use crate::error::{DynamicsError, Result};
 use crate::model::{JointKind, Model};
 use crate::spatial::Scalar;
+use crate::spatial::small::cross3;
 use nalgebra::{DMatrix, Vector3};
 
 /// A point's kinematics and derivatives, plus the workspace that makes
@@ -133,12 +134,12 @@ pub fn point_jacobian<T: Scalar>(
             .kind
             .subspace_column_through(0, &data.o_m_i[pk.chain_joint[c]]);
         pk.ang[c] = o_s.angular;
-        pk.lin[c] = o_s.linear + o_s.angular.cross(&p);
+        pk.lin[c] = o_s.linear + cross3(&o_s.angular, &p);
     }
     for j in 0..l {
         for k in 0..l {
             let (lo, hi) = if j <= k { (j, k) } else { (k, j) };
-            pk.t[j * l + k] = pk.ang[lo].cross(&pk.lin[hi]);
+            pk.t[j * l + k] = cross3(&pk.ang[lo], &pk.lin[hi]);
         }
     }
     pk.position = p;
@@ -191,9 +192,9 @@ pub fn point_kinematics<T: Scalar>(
             da_q += pk.tt(c, m) * ac(c);
             for d in 0..l {
                 let (lo, hi) = if c <= d { (c, d) } else { (d, c) };
-                let mut dt = pk.ang[lo].cross(&pk.tt(hi, m));
+                let mut dt = cross3(&pk.ang[lo], &pk.tt(hi, m));
                 if m <= lo {
-                    dt += pk.ang[m].cross(&pk.ang[lo]).cross(&pk.lin[hi]);
+                    dt += cross3(&cross3(&pk.ang[m], &pk.ang[lo]), &pk.lin[hi]);
                 }
                 da_q += dt * (vc(c) * vc(d));
             }

@@ -24,29 +24,54 @@ use super::kinematics::{placements, propagate_motion};
 use crate::data::Data;
 use crate::error::{DynamicsError, Result};
 use crate::model::Model;
-use crate::spatial::{Force, Motion, Scalar, skew};
-use nalgebra::{Matrix3, Matrix6, Vector6};
+use crate::spatial::small::cross3;
+use crate::spatial::{Force, Inertia, Motion, Scalar, skew};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-/// `B = [v x*] I - I [v x] + H(I v)`, with `H(h) d = d x* h`, by 3x3
-/// blocks: `[v x] = [[W, V], [0, W]]` and `[v x*] = [[W, 0], [V, W]]` for
-/// `W = [w]x`, `V = [v]x`.
-fn b_matrix<T: Scalar>(v: &Motion<T>, i: &Matrix6<T>, h: &Force<T>) -> Matrix6<T> {
-    let w = skew(&v.angular);
-    let vl = skew(&v.linear);
-    let a: Matrix3<T> = i.fixed_view::<3, 3>(0, 0).into_owned();
-    let b: Matrix3<T> = i.fixed_view::<3, 3>(0, 3).into_owned();
-    let c: Matrix3<T> = i.fixed_view::<3, 3>(3, 3).into_owned();
-    let bt = b.transpose();
-    let hl = skew(&h.linear);
-    let ha = skew(&h.angular);
+/// `B = [v x*] I - I [v x] + H(I v)` of one body, with `H(h) d = d x* h`,
+/// from the body's inertia (mass `m`, centre `c`, rotational inertia
+/// `I_c`, all in world coordinates) rather than its 6x6 matrix
+/// `[[m 1, -m C], [m C, I_c - m C C]]` (`C = [c]x`): with `[v x] = [[W,
+/// V], [0, W]]`, `[v x*] = [[W, 0], [V, W]]` (`W = [w]x`, `V = [v]x`) the
+/// blocks are
+///
+/// * top left: `m (W - W) = 0`;
+/// * top right: `-m (W C - C W) - m V - [h_l]x = -[m (w x c + v) + h_l]x`;
+/// * bottom left: `[m (w x c + v) - h_l]x`;
+/// * bottom right: `Y + Y^T - m (V C + C V) - [h_a]x`, `Y = W (I_c - m C C)`,
+///   `V C + C V = c v^T + v c^T - 2 (v . c) 1`,
+///
+/// from `[a]x [b]x - [b]x [a]x = [a x b]x` and `[a]x [b]x = b a^T - (a . b) 1`.
+/// For dual numbers the eleven 3x3 products of the blocks of the 6x6 form
+/// were most of a pass of these derivatives (perf).
+fn b_matrix<T: Scalar>(v: &Motion<T>, inertia: &Inertia<T>, h: &Force<T>) -> Matrix6<T> {
+    let (m, c, w, vl) = (inertia.mass, &inertia.com, &v.angular, &v.linear);
+    let moved = (cross3(w, c) + vl) * m;
+    let (vc, cc) = (vl.dot(c), c.dot(c));
+    // I_c - m C C = I_c - m (c c^T - |c|^2 1).
+    let about_origin = Matrix3::from_fn(|r, k| {
+        let diagonal = if r == k { m * cc } else { T::zero() };
+        inertia.rotational[(r, k)] - m * c[r] * c[k] + diagonal
+    });
+    let y = Matrix3::from_fn(|r, k| {
+        let col = Vector3::new(
+            about_origin[(0, k)],
+            about_origin[(1, k)],
+            about_origin[(2, k)],
+        );
+        cross3(w, &col)[r]
+    });
     let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(w * a - a * w));
     out.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&(w * b - a * vl - b * w - hl));
+        .copy_from(&-skew(&(moved + h.linear)));
     out.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(vl * a + w * bt - bt * w - hl));
+        .copy_from(&skew(&(moved - h.linear)));
+    let ha = skew(&h.angular);
     out.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(vl * b + w * c - bt * vl - c * w - ha));
+        .copy_from(&Matrix3::from_fn(|r, k| {
+            let diagonal = if r == k { vc + vc } else { T::zero() };
+            y[(r, k)] + y[(k, r)] - m * (c[r] * vl[k] + vl[r] * c[k] - diagonal) - ha[(r, k)]
+        }));
     out
 }
 
@@ -109,7 +134,6 @@ pub fn rnea_derivatives<T: Scalar>(
         let ov = o.act_motion(&data.v[i]);
         let oa = o.act_motion(&data.a[i]);
         let oi = o.act_inertia(&j.inertia);
-        let oim = oi.matrix();
         let h = oi.apply(&ov);
         let mut f = oi.apply(&oa) + ov.cross_force(&h);
         if let Some(fe) = fext {
@@ -117,8 +141,8 @@ pub fn rnea_derivatives<T: Scalar>(
         }
         d.ov[i] = ov;
         d.oa[i] = oa;
-        d.y[i] = oim;
-        d.b[i] = b_matrix(&ov, &oim, &h);
+        d.y[i] = oi.matrix();
+        d.b[i] = b_matrix(&ov, &oi, &h);
         d.f[i] = f;
         for c in 0..j.kind.nv() {
             d.s[j.idx_v + c] = j.kind.subspace_column_through(c, o);
@@ -126,9 +150,15 @@ pub fn rnea_derivatives<T: Scalar>(
     }
     for (i, j) in model.joints.iter().enumerate().rev() {
         if let Some(p) = j.parent {
-            let (yi, bi, fi) = (d.y[i], d.b[i], d.f[i]);
-            d.y[p] += yi;
-            d.b[p] += bi;
+            // A parent comes before its children: add in place, without
+            // copying the 6x6 matrices (for dual numbers, kilobytes each).
+            let add = |m: &mut [Matrix6<T>]| {
+                let (parents, rest) = m.split_at_mut(i);
+                parents[p] += &rest[0];
+            };
+            add(&mut d.y);
+            add(&mut d.b);
+            let fi = d.f[i];
             d.f[p] += fi;
         }
     }

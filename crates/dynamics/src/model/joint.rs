@@ -1,5 +1,6 @@
 //! The joint kinds of the kinematic tree and their motion models.
 
+use crate::spatial::small::cross3;
 use crate::spatial::{Motion, Scalar, Se3};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
@@ -57,13 +58,13 @@ impl<T: Scalar> JointKind<T> {
         match self {
             Self::Revolute { axis } => {
                 let w = r * axis;
-                Motion::new(p.cross(&w), w)
+                Motion::new(cross3(p, &w), w)
             }
             Self::Prismatic { axis } => Motion::new(r * axis, Vector3::zeros()),
             Self::FreeFlyer if k < 3 => Motion::new(r.column(k).into_owned(), Vector3::zeros()),
             Self::FreeFlyer => {
                 let w: Vector3<T> = r.column(k - 3).into_owned();
-                Motion::new(p.cross(&w), w)
+                Motion::new(cross3(p, &w), w)
             }
         }
     }

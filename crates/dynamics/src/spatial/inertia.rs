@@ -1,5 +1,6 @@
 //! Rigid-body spatial inertias.
 
+use super::small::{cross3, mat3_mat3, mat3_mat3t, mat3_vec};
 use super::{Force, Motion, Scalar, Se3, skew};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::ops::{Add, AddAssign};
@@ -29,8 +30,11 @@ impl<T: Scalar> Inertia<T> {
     /// The spatial momentum `I v` of the body moving with twist `v`.
     #[inline]
     pub fn apply(&self, v: &Motion<T>) -> Force<T> {
-        let f = (v.linear - self.com.cross(&v.angular)) * self.mass;
-        Force::new(f, self.rotational * v.angular + self.com.cross(&f))
+        let f = (v.linear - cross3(&self.com, &v.angular)) * self.mass;
+        Force::new(
+            f,
+            mat3_vec(&self.rotational, &v.angular) + cross3(&self.com, &f),
+        )
     }
 
     /// The 6x6 matrix of the inertia, in `[linear; angular]` ordering.
@@ -43,7 +47,7 @@ impl<T: Scalar> Inertia<T> {
         out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-c * m));
         out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(c * m));
         out.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&(self.rotational - c * c * m));
+            .copy_from(&(self.rotational - mat3_mat3(&c, &c) * m));
         out
     }
 }
@@ -73,9 +77,9 @@ impl<T: Scalar> InertiaAtOrigin<T> {
     #[inline]
     pub fn from_body(inertia: &Inertia<T>, a_m_b: &Se3<T>) -> Self {
         let r = &a_m_b.rotation;
-        let c = r * inertia.com + a_m_b.translation;
+        let c = mat3_vec(r, &inertia.com) + a_m_b.translation;
         let m = inertia.mass;
-        let rotated = r * inertia.rotational * r.transpose();
+        let rotated = mat3_mat3t(&mat3_mat3(r, &inertia.rotational), r);
         // Parallel axes: I_o = I_c + m (|c|^2 1 - c c^T), entry by entry
         // (nalgebra's matrix sums and scalings go through iterators).
         let shift = c.norm_squared() * m;
@@ -96,8 +100,8 @@ impl<T: Scalar> InertiaAtOrigin<T> {
     pub fn apply(&self, v: &Motion<T>) -> Force<T> {
         let h = &self.first_moment;
         Force::new(
-            v.linear * self.mass - h.cross(&v.angular),
-            self.rotational * v.angular + h.cross(&v.linear),
+            v.linear * self.mass - cross3(h, &v.angular),
+            mat3_vec(&self.rotational, &v.angular) + cross3(h, &v.linear),
         )
     }
 }

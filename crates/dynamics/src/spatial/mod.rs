@@ -10,6 +10,7 @@ mod force;
 mod inertia;
 mod motion;
 mod se3;
+pub mod small;
 
 pub use force::Force;
 pub use inertia::{Inertia, InertiaAtOrigin};

@@ -1,5 +1,6 @@
 //! Spatial motion vectors (twists and spatial accelerations).
 
+use super::small::cross3;
 use super::{Force, Scalar};
 use nalgebra::{Vector3, Vector6};
 use std::ops::{Add, AddAssign, Mul, Neg, Sub};
@@ -34,8 +35,8 @@ impl<T: Scalar> Motion<T> {
     #[inline]
     pub fn cross(&self, m: &Motion<T>) -> Motion<T> {
         Motion::new(
-            self.angular.cross(&m.linear) + self.linear.cross(&m.angular),
-            self.angular.cross(&m.angular),
+            cross3(&self.angular, &m.linear) + cross3(&self.linear, &m.angular),
+            cross3(&self.angular, &m.angular),
         )
     }
 
@@ -43,8 +44,8 @@ impl<T: Scalar> Motion<T> {
     #[inline]
     pub fn cross_force(&self, f: &Force<T>) -> Force<T> {
         Force::new(
-            self.angular.cross(&f.linear),
-            self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
+            cross3(&self.angular, &f.linear),
+            cross3(&self.angular, &f.angular) + cross3(&self.linear, &f.linear),
         )
     }
 

@@ -1,6 +1,7 @@
 //! Rigid placements `aMb` (rotation and translation) and their action on
 //! motions and forces.
 
+use super::small::{cross3, mat3_mat3, mat3_mat3t, mat3_vec, mat3t_mat3, mat3t_vec};
 use super::{Force, Inertia, Motion, Scalar, cst, skew};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::ops::Mul;
@@ -34,8 +35,13 @@ impl<T: Scalar> Se3<T> {
         // differently in the last bit, and BENCHMARKS.md (Dynamics) says
         // what that did to the gait's solve before its KKT refinement.
         let k = skew(axis);
+        let kk = mat3_mat3(&k, &k);
         let (s, c) = angle.sin_cos();
-        let r = Matrix3::identity() + k * s + k * k * (T::one() - c);
+        let one_minus_c = T::one() - c;
+        let r = Matrix3::from_fn(|i, j| {
+            let identity = if i == j { T::one() } else { T::zero() };
+            identity + k[(i, j)] * s + kk[(i, j)] * one_minus_c
+        });
         Self::new(r, Vector3::zeros())
     }
 
@@ -60,46 +66,52 @@ impl<T: Scalar> Se3<T> {
 
     pub fn inverse(&self) -> Self {
         let rt = self.rotation.transpose();
-        Self::new(rt, -(rt * self.translation))
+        Self::new(rt, -mat3_vec(&rt, &self.translation))
     }
 
     /// The placement of a point given in `b` coordinates, in `a` coordinates.
     #[inline]
     pub fn act_point(&self, p: &Vector3<T>) -> Vector3<T> {
-        self.rotation * p + self.translation
+        mat3_vec(&self.rotation, p) + self.translation
     }
 
     /// A motion expressed in `b`, re-expressed in `a`.
     #[inline]
     pub fn act_motion(&self, m: &Motion<T>) -> Motion<T> {
-        let w = self.rotation * m.angular;
-        Motion::new(self.rotation * m.linear + self.translation.cross(&w), w)
+        let w = mat3_vec(&self.rotation, &m.angular);
+        Motion::new(
+            mat3_vec(&self.rotation, &m.linear) + cross3(&self.translation, &w),
+            w,
+        )
     }
 
     /// A motion expressed in `a`, re-expressed in `b`.
     #[inline]
     pub fn act_inv_motion(&self, m: &Motion<T>) -> Motion<T> {
-        let rt = self.rotation.transpose();
+        let r = &self.rotation;
         Motion::new(
-            rt * (m.linear - self.translation.cross(&m.angular)),
-            rt * m.angular,
+            mat3t_vec(r, &(m.linear - cross3(&self.translation, &m.angular))),
+            mat3t_vec(r, &m.angular),
         )
     }
 
     /// A force expressed in `b`, re-expressed in `a`.
     #[inline]
     pub fn act_force(&self, f: &Force<T>) -> Force<T> {
-        let l = self.rotation * f.linear;
-        Force::new(l, self.rotation * f.angular + self.translation.cross(&l))
+        let l = mat3_vec(&self.rotation, &f.linear);
+        Force::new(
+            l,
+            mat3_vec(&self.rotation, &f.angular) + cross3(&self.translation, &l),
+        )
     }
 
     /// A force expressed in `a`, re-expressed in `b`.
     #[inline]
     pub fn act_inv_force(&self, f: &Force<T>) -> Force<T> {
-        let rt = self.rotation.transpose();
+        let r = &self.rotation;
         Force::new(
-            rt * f.linear,
-            rt * (f.angular - self.translation.cross(&f.linear)),
+            mat3t_vec(r, &f.linear),
+            mat3t_vec(r, &(f.angular - cross3(&self.translation, &f.linear))),
         )
     }
 
@@ -108,8 +120,8 @@ impl<T: Scalar> Se3<T> {
         let r = &self.rotation;
         Inertia::new(
             i.mass,
-            r * i.com + self.translation,
-            r * i.rotational * r.transpose(),
+            mat3_vec(r, &i.com) + self.translation,
+            mat3_mat3t(&mat3_mat3(r, &i.rotational), r),
         )
     }
 
@@ -118,13 +130,14 @@ impl<T: Scalar> Se3<T> {
     /// then shift the origin) instead of two 6x6 products.
     pub fn act_inertia_matrix(&self, i: &Matrix6<T>) -> Matrix6<T> {
         let r = &self.rotation;
-        let rt = r.transpose();
-        let a: Matrix3<T> = r * i.fixed_view::<3, 3>(0, 0) * rt;
-        let b: Matrix3<T> = r * i.fixed_view::<3, 3>(0, 3) * rt;
-        let c: Matrix3<T> = r * i.fixed_view::<3, 3>(3, 3) * rt;
+        let rotate = |row, col| {
+            let block: Matrix3<T> = i.fixed_view::<3, 3>(row, col).into_owned();
+            mat3_mat3t(&mat3_mat3(r, &block), r)
+        };
+        let (a, b, c) = (rotate(0, 0), rotate(0, 3), rotate(3, 3));
         let px = skew(&self.translation);
-        let bp = b - a * px;
-        let cp = c - b.transpose() * px + px * bp;
+        let bp = b - mat3_mat3(&a, &px);
+        let cp = c - mat3t_mat3(&b, &px) + mat3_mat3(&px, &bp);
         let mut out = Matrix6::zeros();
         out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
         out.fixed_view_mut::<3, 3>(0, 3).copy_from(&bp);
@@ -157,8 +170,8 @@ impl<T: Scalar> Mul for Se3<T> {
     #[inline]
     fn mul(self, o: Self) -> Self {
         Se3::new(
-            self.rotation * o.rotation,
-            self.rotation * o.translation + self.translation,
+            mat3_mat3(&self.rotation, &o.rotation),
+            self.act_point(&o.translation),
         )
     }
 }
