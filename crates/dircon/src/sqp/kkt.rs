@@ -16,6 +16,14 @@
 //! unregularised matrix (`D = 0` on active rows) removes the effect of
 //! `delta_c` from the solution.
 //!
+//! What is factored is the matrix equilibrated, `S K S` with a diagonal `S`
+//! from a few Ruiz passes (same inertia, by Sylvester's law), `delta_c` on
+//! its diagonal: the gait's KKT entries span many orders of magnitude, and
+//! unequilibrated the first solve's residual was about 1e-4 of the
+//! right-hand side, a tenth per refinement step; equilibrated, a hundredth
+//! per step (measured on the default gait: 137 refinement residuals in all
+//! instead of 226).
+//!
 //! Uses: the equality-QP shortcut (`eqp.rs`), the second-order correction
 //! and the least-squares multiplier estimate.
 
@@ -25,11 +33,14 @@ use super::pattern::{
 };
 use super::qp::{Active, ActiveSet};
 
-/// Regularisation of active rows.
+/// Regularisation of active rows (in the equilibrated matrix).
 const DELTA_C: f64 = 1e-9;
 
 /// The tighter regularisation of [`KktSystem::tighten_row_regularization`].
 const DELTA_C_TIGHT: f64 = 1e-13;
+
+/// Passes of the KKT matrix's equilibration.
+const RUIZ_PASSES: usize = 3;
 
 /// At most this many refinement steps per solve (each one triangular solve
 /// and one product with the matrix).
@@ -66,6 +77,9 @@ pub(crate) struct KktSystem {
     resid: Vec<f64>,
     /// `D` of the active rows.
     delta_c: f64,
+    /// Symmetric equilibration `S` of the factored matrix `S K S`.
+    scale: Vec<f64>,
+    row_max: Vec<f64>,
 }
 
 /// Solution of one KKT solve.
@@ -119,6 +133,8 @@ impl KktSystem {
             scratch: vec![0.0; n + m],
             resid: vec![0.0; n + m],
             delta_c: DELTA_C,
+            scale: vec![1.0; n + m],
+            row_max: vec![0.0; n + m],
             hess_csc: hess.csc.clone(),
             pattern,
         })
@@ -166,18 +182,50 @@ impl KktSystem {
                 self.values[slot] += jac[k];
             }
         }
-        self.exact.copy_from_slice(&self.values);
         for i in 0..m {
             let slot = self.con_diag[i];
+            self.values[slot] = if self.active_row[i] { 0.0 } else { -1.0 };
+        }
+        self.exact.copy_from_slice(&self.values);
+        self.equilibrate();
+        for i in 0..m {
             if self.active_row[i] {
-                self.values[slot] = -self.delta_c;
-                self.exact[slot] = 0.0;
-            } else {
-                self.values[slot] = -1.0;
-                self.exact[slot] = -1.0;
+                self.values[self.con_diag[i]] = -self.delta_c;
             }
         }
         self.factor.ldlt(&self.values, 1e-14)
+    }
+
+    /// Symmetric Ruiz equilibration of `values` in place: a few passes of
+    /// `S <- S / sqrt(max_j |K_ij|)` towards unit row norms, `scale` the
+    /// product.
+    fn equilibrate(&mut self) {
+        self.scale.fill(1.0);
+        for _ in 0..RUIZ_PASSES {
+            self.row_max.fill(0.0);
+            for (p, &(r, c)) in self.slot_rc.iter().enumerate() {
+                let a = self.values[p].abs();
+                self.row_max[r] = self.row_max[r].max(a);
+                self.row_max[c] = self.row_max[c].max(a);
+            }
+            for (m, s) in self.row_max.iter_mut().zip(&mut self.scale) {
+                *m = if *m > 0.0 { 1.0 / m.sqrt() } else { 1.0 };
+                *s *= *m;
+            }
+            for (p, &(r, c)) in self.slot_rc.iter().enumerate() {
+                self.values[p] *= self.row_max[r] * self.row_max[c];
+            }
+        }
+    }
+
+    /// `x <- K^-1 x` with the factored `S K S`: `S (S K S)^-1 S x`.
+    fn solve_factored(&mut self, x: &mut [f64]) -> bool {
+        x.iter_mut().zip(&self.scale).for_each(|(v, s)| *v *= s);
+        if !self.factor.solve_in_place(x) {
+            return false;
+        }
+        x.iter_mut().zip(&self.scale).for_each(|(v, s)| *v *= s);
+        true
     }
 
     /// Switches the next factorisations to a far smaller regularisation of
@@ -260,7 +308,7 @@ impl KktSystem {
             };
         }
         let mut x = rhs.clone();
-        if !self.factor.solve_in_place(&mut x) {
+        if !self.solve_factored(&mut x) {
             return None;
         }
         self.refine(&rhs, &mut x)?;
@@ -312,7 +360,7 @@ impl KktSystem {
             }
             last = size;
             let mut corr = self.resid.clone();
-            if !self.factor.solve_in_place(&mut corr) {
+            if !self.solve_factored(&mut corr) {
                 return None;
             }
             x.iter_mut().zip(&corr).for_each(|(xi, ci)| *xi += ci);
@@ -327,5 +375,45 @@ impl KktSystem {
         for (r, (b, kx)) in self.resid.iter_mut().zip(rhs.iter().zip(&self.scratch)) {
             *r = b - kx;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `min 1/2 (1e6 x0^2 + 1e-3 x1^2) + g'x` subject to `1e3 x0 + x1 = 1`:
+    /// entries twelve orders of magnitude apart.
+    #[test]
+    fn an_equilibrated_solve_meets_a_badly_scaled_system_exactly() {
+        let hess = HessianPattern::new(2, &[(0, 0), (1, 1)]).unwrap();
+        let jac = JacobianPattern::new(1, 2, &[(0, 0), (0, 1)]).unwrap();
+        let mut kkt = KktSystem::new(&hess, &jac).unwrap();
+        let mut w = vec![0.0; hess.csc.nnz()];
+        hess.scatter(&[1e6, 1e-3], &mut w);
+        let j = [1e3, 1.0];
+        let active = ActiveSet {
+            rows: vec![Active::Equal],
+            vars: vec![Active::No; 2],
+        };
+        let inertia = kkt.factor(&w, &j, &jac, &active).unwrap();
+        assert_eq!((inertia.positive, inertia.negative), kkt.expected_inertia());
+        // The scaling moved far from one: the rows differ by 1e9 in size.
+        let (lo, hi) = kkt
+            .scale
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(l, h), &s| (l.min(s), h.max(s)));
+        assert!(hi / lo > 1e3, "scale {:?}", kkt.scale);
+        let g = [2.0, -3.0];
+        let sol = kkt.solve(&g, &[1.0], &[0.0, 0.0], &jac, None).unwrap();
+        // Stationarity W d + g + J'y = 0 and feasibility J d = 1.
+        let (d, y) = (&sol.d, sol.y[0]);
+        let stat = [1e6 * d[0] + g[0] + 1e3 * y, 1e-3 * d[1] + g[1] + y];
+        let feas = 1e3 * d[0] + d[1] - 1.0;
+        assert!(
+            stat[0].abs() < 1e-9 * 1e6 && stat[1].abs() < 1e-9,
+            "{stat:?}"
+        );
+        assert!(feas.abs() < 1e-12, "{feas}");
     }
 }
