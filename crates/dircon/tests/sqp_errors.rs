@@ -482,6 +482,21 @@ fn bad_input_is_refused_at_the_door() {
         ),
         "{err}"
     );
+    let mut bad = SqpSettings::default();
+    bad.qp.refine_below_tol = f64::NAN;
+    let err = SqpSolver::new(&AdNlp::new(DiskAndHalfPlaneFeasible), bad)
+        .err()
+        .unwrap();
+    assert!(
+        matches!(
+            err,
+            SqpError::InvalidSettings {
+                name: "qp.refine_below_tol",
+                ..
+            }
+        ),
+        "{err}"
+    );
     let mut no_hessian = AdNlp::new(DiskAndHalfPlaneFeasible);
     no_hessian.with_hessian = false;
     let exact = SqpSettings {

@@ -365,6 +365,7 @@ impl ClarabelQp {
             static_regularization_enable: self.settings.static_regularization > 0.0,
             direct_solve_method: method.to_string(),
             max_threads: 1,
+            iterative_refinement_enable: tol < self.settings.refine_below_tol,
             ..DefaultSettings::default()
         }
     }

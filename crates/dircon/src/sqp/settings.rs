@@ -97,6 +97,11 @@ pub struct QpSettings {
     pub equilibrate: bool,
     /// Clarabel's static KKT regularisation (its default: 1e-8).
     pub static_regularization: f64,
+    /// Clarabel refines its KKT solves (iterative refinement) only in QPs
+    /// solved to a tolerance below this. The looser QPs far from the
+    /// solution do without: on seeds 1-20 of the gait a third of Clarabel's
+    /// time, with the same SQP and Clarabel iteration counts (measured).
+    pub refine_below_tol: f64,
     /// Solve every QP in elastic (S-l1QP) form, not only inconsistent ones.
     /// Larger QPs; for experiments.
     pub always_elastic: bool,
@@ -112,6 +117,7 @@ impl Default for QpSettings {
             max_iter: 200,
             equilibrate: true,
             static_regularization: 1e-8,
+            refine_below_tol: 1e-6,
             always_elastic: false,
         }
     }
@@ -404,11 +410,16 @@ impl SqpSettings {
                 reason: "must be at least 1".into(),
             });
         }
-        if self.qp.static_regularization.is_nan() || self.qp.static_regularization < 0.0 {
-            return Err(SqpError::InvalidSettings {
-                name: "qp.static_regularization",
-                reason: "must be non-negative".into(),
-            });
+        for (name, value) in [
+            ("qp.static_regularization", self.qp.static_regularization),
+            ("qp.refine_below_tol", self.qp.refine_below_tol),
+        ] {
+            if value.is_nan() || value < 0.0 {
+                return Err(SqpError::InvalidSettings {
+                    name,
+                    reason: "must be non-negative".into(),
+                });
+            }
         }
         if self.regularization.min > self.regularization.first
             || self.regularization.first > self.regularization.max
