@@ -16,13 +16,15 @@
 //! unregularised matrix (`D = 0` on active rows) removes the effect of
 //! `delta_c` from the solution.
 //!
-//! What is factored is the matrix equilibrated, `S K S` with a diagonal `S`
-//! from a few Ruiz passes (same inertia, by Sylvester's law), `delta_c` on
-//! its diagonal: the gait's KKT entries span many orders of magnitude, and
-//! unequilibrated the first solve's residual was about 1e-4 of the
-//! right-hand side, a tenth per refinement step; equilibrated, a hundredth
-//! per step (measured on the default gait: 137 refinement residuals in all
-//! instead of 226).
+//! What is factored is the matrix equilibrated, `S K S` with `S_ii = 1 /
+//! sqrt(max_j |K_ij|)` (one Ruiz pass; same inertia, by Sylvester's law),
+//! `delta_c` on its diagonal: the gait's KKT entries span many orders of
+//! magnitude, and unequilibrated the first solve's residual was about 1e-4
+//! of the right-hand side, a tenth per refinement step; equilibrated, a
+//! hundredth per step (measured on the default gait: 132 refinement
+//! residuals in all instead of 226). Three passes refined no better and
+//! cost more (seeds 1-20: median 1.57 s, max 2.44 s against 1.48 s and
+//! 2.11 s).
 //!
 //! Uses: the equality-QP shortcut (`eqp.rs`), the second-order correction
 //! and the least-squares multiplier estimate.
@@ -40,7 +42,7 @@ const DELTA_C: f64 = 1e-9;
 const DELTA_C_TIGHT: f64 = 1e-13;
 
 /// Passes of the KKT matrix's equilibration.
-const RUIZ_PASSES: usize = 3;
+const RUIZ_PASSES: usize = 1;
 
 /// At most this many refinement steps per solve (each one triangular solve
 /// and one product with the matrix).
@@ -196,9 +198,8 @@ impl KktSystem {
         self.factor.ldlt(&self.values, 1e-14)
     }
 
-    /// Symmetric Ruiz equilibration of `values` in place: a few passes of
-    /// `S <- S / sqrt(max_j |K_ij|)` towards unit row norms, `scale` the
-    /// product.
+    /// Symmetric Ruiz equilibration of `values` in place: passes of `S <- S
+    /// / sqrt(max_j |K_ij|)` towards unit row norms, `scale` their product.
     fn equilibrate(&mut self) {
         self.scale.fill(1.0);
         for _ in 0..RUIZ_PASSES {
@@ -403,7 +404,7 @@ mod tests {
             .scale
             .iter()
             .fold((f64::MAX, 0.0f64), |(l, h), &s| (l.min(s), h.max(s)));
-        assert!(hi / lo > 1e3, "scale {:?}", kkt.scale);
+        assert!(hi / lo >= 1e3, "scale {:?}", kkt.scale);
         let g = [2.0, -3.0];
         let sol = kkt.solve(&g, &[1.0], &[0.0, 0.0], &jac, None).unwrap();
         // Stationarity W d + g + J'y = 0 and feasibility J d = 1.
