@@ -26,7 +26,7 @@
 //! Hessian.
 
 use super::factor::SymmetricFactor;
-use super::pattern::{CscBuilder, CscPattern, HessianPattern, JacobianPattern};
+use super::pattern::{CscPattern, HessianPattern, JacobianPattern};
 use super::settings::RegularizationSettings;
 
 /// The QP Hessian `P = H + sigma J_E'J_E + delta I`: its pattern (the model
@@ -43,41 +43,84 @@ pub(crate) struct QpHessian {
 }
 
 impl QpHessian {
+    /// Column by column, with a marker per row, instead of through a
+    /// [`CscBuilder`]: the equality rows' entries give some 434,000
+    /// products on the gait, and sorting them was 26 of the solver's 44 ms
+    /// of set-up (measured).
     fn new(h: &HessianPattern, jac: &JacobianPattern, equality_row: &[bool]) -> Self {
         let n = h.csc.ncols;
-        let mut b = CscBuilder::default();
-        let mut h_handles = Vec::with_capacity(h.csc.nnz());
-        for c in 0..n {
-            for p in h.csc.colptr[c]..h.csc.colptr[c + 1] {
-                h_handles.push(b.push(h.csc.rowval[p], c));
-            }
-        }
-        let diag_handles: Vec<usize> = (0..n).map(|j| b.push(j, j)).collect();
+        // The equality rows' triplets by row, and by column.
         let mut by_row: Vec<Vec<usize>> = vec![Vec::new(); jac.m];
+        let mut by_col: Vec<Vec<usize>> = vec![Vec::new(); n];
         for k in 0..jac.nnz() {
             if equality_row[jac.rows[k]] {
                 by_row[jac.rows[k]].push(k);
+                by_col[jac.cols[k]].push(k);
             }
         }
-        let mut pair_handles = Vec::new();
-        for entries in &by_row {
-            for (ia, &ka) in entries.iter().enumerate() {
-                for &kb in &entries[ia..] {
-                    let (ca, cb) = (jac.cols[ka], jac.cols[kb]);
-                    let weight = if ka != kb && ca == cb { 2.0 } else { 1.0 };
-                    pair_handles.push((b.push(ca.min(cb), ca.max(cb)), ka, kb, weight));
+        let mut colptr = vec![0usize; n + 1];
+        let mut rowval: Vec<usize> = Vec::with_capacity(2 * h.csc.nnz());
+        let mut h_to_p = vec![0usize; h.csc.nnz()];
+        let mut diag_slot = vec![0usize; n];
+        let mut pairs = Vec::new();
+        // `slot_of[r]`: the slot of row r in the current column, when
+        // `mark[r] == c`.
+        let (mut mark, mut slot_of) = (vec![usize::MAX; n], vec![0usize; n]);
+        let mut rows: Vec<usize> = Vec::new();
+        for c in 0..n {
+            rows.clear();
+            let mut add = |r: usize, rows: &mut Vec<usize>| {
+                if mark[r] != c {
+                    mark[r] = c;
+                    rows.push(r);
+                }
+            };
+            (h.csc.colptr[c]..h.csc.colptr[c + 1]).for_each(|p| add(h.csc.rowval[p], &mut rows));
+            add(c, &mut rows);
+            for &kb in &by_col[c] {
+                for &ka in &by_row[jac.rows[kb]] {
+                    if jac.cols[ka] <= c {
+                        add(jac.cols[ka], &mut rows);
+                    }
+                }
+            }
+            rows.sort_unstable();
+            for &r in &rows {
+                slot_of[r] = rowval.len();
+                rowval.push(r);
+            }
+            colptr[c + 1] = rowval.len();
+            for p in h.csc.colptr[c]..h.csc.colptr[c + 1] {
+                h_to_p[p] = slot_of[h.csc.rowval[p]];
+            }
+            diag_slot[c] = slot_of[c];
+            // Each unordered pair of one row's entries once: `J_a J_b` into
+            // `(col a, c)`; two triplets of one row in the same column
+            // (summed duplicates) make the cross term `2 J_a J_b`.
+            for &kb in &by_col[c] {
+                for &ka in &by_row[jac.rows[kb]] {
+                    let ca = jac.cols[ka];
+                    let weight = match (ca < c, ka.cmp(&kb)) {
+                        (true, _) => 1.0,
+                        (false, std::cmp::Ordering::Equal) if ca == c => 1.0,
+                        (false, std::cmp::Ordering::Less) if ca == c => 2.0,
+                        _ => continue,
+                    };
+                    pairs.push((slot_of[ca], ka, kb, weight));
                 }
             }
         }
-        let (csc, slots) = b.build(n, n);
+        let csc = CscPattern {
+            nrows: n,
+            ncols: n,
+            colptr,
+            rowval,
+        };
         Self {
             csc,
-            diag_slot: diag_handles.iter().map(|&h| slots[h]).collect(),
-            h_to_p: h_handles.iter().map(|&h| slots[h]).collect(),
-            pairs: pair_handles
-                .into_iter()
-                .map(|(h, a, b, w)| (slots[h], a, b, w))
-                .collect(),
+            diag_slot,
+            h_to_p,
+            pairs,
         }
     }
 
@@ -248,6 +291,74 @@ impl Convexifier {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `H + sigma J_E'J_E` on the QP pattern against the dense product, with
+    /// a duplicate triplet and an inequality row (not in `E`).
+    #[test]
+    fn the_qp_hessian_holds_the_equality_rows_gram_matrix() {
+        let n = 5;
+        let h = HessianPattern::new(n, &[(0, 0), (1, 3), (4, 4)]).unwrap();
+        let triplets = [
+            (0, 0),
+            (0, 2),
+            (0, 2),
+            (0, 4),
+            (1, 1),
+            (1, 3),
+            (2, 1),
+            (2, 2),
+        ];
+        let jac = JacobianPattern::new(3, n, &triplets).unwrap();
+        let equality = [true, false, true];
+        let q = QpHessian::new(&h, &jac, &equality);
+        let hv = [2.0, -1.0, 3.0];
+        let jv = [1.0, 2.0, 0.5, -1.0, 7.0, 9.0, 3.0, -2.0];
+        let sigma = 0.7;
+        let mut hess = vec![0.0; h.csc.nnz()];
+        h.scatter(&hv, &mut hess);
+        let mut p = vec![0.0; q.csc.nnz()];
+        for (k, &slot) in q.h_to_p.iter().enumerate() {
+            p[slot] += hess[k];
+        }
+        for &(slot, a, b, w) in &q.pairs {
+            p[slot] += sigma * w * jv[a] * jv[b];
+        }
+        // Dense: H (upper) + sigma J_E'J_E with duplicates summed.
+        let mut dense_j = [[0.0; 5]; 3];
+        for (&(r, c), &v) in triplets.iter().zip(&jv) {
+            dense_j[r][c] += v;
+        }
+        let mut want = [[0.0; 5]; 5];
+        for (&(r, c), &v) in [(0, 0), (1, 3), (4, 4)].iter().zip(&hv) {
+            want[r][c] += v;
+        }
+        for (row, _) in dense_j.iter().zip(equality).filter(|(_, e)| *e) {
+            for r in 0..n {
+                for c in r..n {
+                    want[r][c] += sigma * row[r] * row[c];
+                }
+            }
+        }
+        let mut got = [[0.0; 5]; 5];
+        for c in 0..n {
+            let col = q.csc.colptr[c]..q.csc.colptr[c + 1];
+            assert!(q.csc.rowval[col.clone()].windows(2).all(|w| w[0] < w[1]));
+            for s in col {
+                got[q.csc.rowval[s]][c] = p[s];
+            }
+            assert_eq!(q.csc.rowval[q.diag_slot[c]], c);
+        }
+        for r in 0..n {
+            for c in r..n {
+                assert!(
+                    (got[r][c] - want[r][c]).abs() < 1e-12,
+                    "({r}, {c}): {} vs {}",
+                    got[r][c],
+                    want[r][c]
+                );
+            }
+        }
+    }
 
     #[test]
     fn shift_makes_an_indefinite_matrix_positive_definite() {

@@ -167,13 +167,16 @@ impl KktSystem {
         for i in 0..m {
             self.active_row[i] = active.rows[i] != Active::No;
         }
-        self.values.fill(0.0);
-        for p in 0..self.nnz_h {
-            let (r, c) = self.slot_rc[p];
-            if !self.fixed[r] && !self.fixed[c] {
-                self.values[p] = w[p];
-            }
+        // The Hessian's slots come first, in its own order (see `new`).
+        let (hessian, rest) = self.values.split_at_mut(self.nnz_h);
+        for ((v, &(r, c)), &wp) in hessian.iter_mut().zip(&self.slot_rc).zip(w) {
+            *v = if self.fixed[r] || self.fixed[c] {
+                0.0
+            } else {
+                wp
+            };
         }
+        rest.fill(0.0);
         for j in 0..n {
             if self.fixed[j] {
                 self.values[self.var_diag[j]] = 1.0;
@@ -202,19 +205,29 @@ impl KktSystem {
     /// / sqrt(max_j |K_ij|)` towards unit row norms, `scale` their product.
     fn equilibrate(&mut self) {
         self.scale.fill(1.0);
+        let (colptr, rowval) = (&self.pattern.colptr, &self.pattern.rowval);
         for _ in 0..RUIZ_PASSES {
+            // By columns, the column's own maximum in a register: the
+            // upper triangle's rows never reach past the column.
             self.row_max.fill(0.0);
-            for (p, &(r, c)) in self.slot_rc.iter().enumerate() {
-                let a = self.values[p].abs();
-                self.row_max[r] = self.row_max[r].max(a);
-                self.row_max[c] = self.row_max[c].max(a);
+            for c in 0..self.pattern.ncols {
+                let mut col_max = 0.0f64;
+                for p in colptr[c]..colptr[c + 1] {
+                    let (a, r) = (self.values[p].abs(), rowval[p]);
+                    col_max = col_max.max(a);
+                    self.row_max[r] = self.row_max[r].max(a);
+                }
+                self.row_max[c] = self.row_max[c].max(col_max);
             }
             for (m, s) in self.row_max.iter_mut().zip(&mut self.scale) {
                 *m = if *m > 0.0 { 1.0 / m.sqrt() } else { 1.0 };
                 *s *= *m;
             }
-            for (p, &(r, c)) in self.slot_rc.iter().enumerate() {
-                self.values[p] *= self.row_max[r] * self.row_max[c];
+            for c in 0..self.pattern.ncols {
+                let sc = self.row_max[c];
+                for p in colptr[c]..colptr[c + 1] {
+                    self.values[p] *= self.row_max[rowval[p]] * sc;
+                }
             }
         }
     }

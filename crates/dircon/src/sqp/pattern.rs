@@ -22,6 +22,24 @@ pub(crate) struct CscPattern {
     pub rowval: Vec<usize>,
 }
 
+/// `items` reordered stably by `key` (in `0..buckets`).
+fn counting_sort(items: &[usize], buckets: usize, key: impl Fn(usize) -> usize) -> Vec<usize> {
+    let mut next = vec![0usize; buckets + 1];
+    for &k in items {
+        next[key(k) + 1] += 1;
+    }
+    for b in 0..buckets {
+        next[b + 1] += next[b];
+    }
+    let mut out = vec![0usize; items.len()];
+    for &k in items {
+        let b = key(k);
+        out[next[b]] = k;
+        next[b] += 1;
+    }
+    out
+}
+
 impl CscBuilder {
     /// Adds an entry; returns its handle (the order of pushes).
     pub fn push(&mut self, row: usize, col: usize) -> usize {
@@ -30,27 +48,15 @@ impl CscBuilder {
     }
 
     /// Sorts and merges; returns the pattern and, for every handle, its slot.
-    /// The handles are bucketed by column first (a counting sort), then
-    /// sorted by row within each column: on the gait, one comparison sort
-    /// of all of them was nearly half of the solver's set-up (callgrind:
-    /// 483 million instructions in `SqpSolver::new` then, 262 million now).
+    /// The handles are sorted by (column, row) with two stable counting
+    /// sorts (by row, then by column): on the gait, one comparison sort of
+    /// all of them was nearly half of the solver's set-up (callgrind: 483
+    /// million instructions in `SqpSolver::new`; a counting sort by column,
+    /// then comparison sorts within the columns, 262 million).
     pub fn build(self, nrows: usize, ncols: usize) -> (CscPattern, Vec<usize>) {
-        let mut start = vec![0usize; ncols + 1];
-        for &(col, _) in &self.entries {
-            start[col + 1] += 1;
-        }
-        for j in 0..ncols {
-            start[j + 1] += start[j];
-        }
-        let mut next = start.clone();
-        let mut order = vec![0usize; self.entries.len()];
-        for (k, &(col, _)) in self.entries.iter().enumerate() {
-            order[next[col]] = k;
-            next[col] += 1;
-        }
-        for j in 0..ncols {
-            order[start[j]..start[j + 1]].sort_unstable_by_key(|&k| self.entries[k].1);
-        }
+        let all: Vec<usize> = (0..self.entries.len()).collect();
+        let by_row = counting_sort(&all, nrows, |k| self.entries[k].1);
+        let order = counting_sort(&by_row, ncols, |k| self.entries[k].0);
         let mut slots = vec![0; self.entries.len()];
         let mut colptr = vec![0usize; ncols + 1];
         let mut rowval = Vec::with_capacity(self.entries.len());
