@@ -464,39 +464,21 @@ fn bad_input_is_refused_at_the_door() {
         "{err}"
     );
 
-    // Settings.
+    // Settings: each bad one refused by name.
+    let refused = |bad: SqpSettings| -> String {
+        match SqpSolver::new(&AdNlp::new(DiskAndHalfPlaneFeasible), bad).err() {
+            Some(SqpError::InvalidSettings { name, .. }) => name.to_string(),
+            other => panic!("not refused as an invalid setting: {other:?}"),
+        }
+    };
     let bad = SqpSettings {
         tol_dual: -1.0,
         ..SqpSettings::default()
     };
-    let err = SqpSolver::new(&AdNlp::new(DiskAndHalfPlaneFeasible), bad)
-        .err()
-        .unwrap();
-    assert!(
-        matches!(
-            err,
-            SqpError::InvalidSettings {
-                name: "tol_dual",
-                ..
-            }
-        ),
-        "{err}"
-    );
+    assert_eq!(refused(bad), "tol_dual");
     let mut bad = SqpSettings::default();
     bad.qp.refine_below_tol = f64::NAN;
-    let err = SqpSolver::new(&AdNlp::new(DiskAndHalfPlaneFeasible), bad)
-        .err()
-        .unwrap();
-    assert!(
-        matches!(
-            err,
-            SqpError::InvalidSettings {
-                name: "qp.refine_below_tol",
-                ..
-            }
-        ),
-        "{err}"
-    );
+    assert_eq!(refused(bad), "qp.refine_below_tol");
     let mut no_hessian = AdNlp::new(DiskAndHalfPlaneFeasible);
     no_hessian.with_hessian = false;
     let exact = SqpSettings {

@@ -99,7 +99,7 @@ pub struct QpSettings {
     pub static_regularization: f64,
     /// Clarabel refines its KKT solves (iterative refinement) only in QPs
     /// solved to a tolerance below this. The looser QPs far from the
-    /// solution do without: on seeds 1-20 of the gait a third of Clarabel's
+    /// solution do without: on the gait's seeds about a third of Clarabel's
     /// time, with the same SQP and Clarabel iteration counts (measured).
     pub refine_below_tol: f64,
     /// Solve every QP in elastic (S-l1QP) form, not only inconsistent ones.

@@ -42,8 +42,9 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 ///   `V C + C V = c v^T + v c^T - 2 (v . c) 1`,
 ///
 /// from `[a]x [b]x - [b]x [a]x = [a x b]x` and `[a]x [b]x = b a^T - (a . b) 1`.
-/// For dual numbers the eleven 3x3 products of the blocks of the 6x6 form
-/// were most of a pass of these derivatives (perf).
+/// For dual numbers the eleven 3x3 products of the 6x6 form's blocks were
+/// a quarter of a pass of these derivatives (planar biped, nine-direction
+/// duals: 99 us a pass with them, 76 us without).
 fn b_matrix<T: Scalar>(v: &Motion<T>, inertia: &Inertia<T>, h: &Force<T>) -> Matrix6<T> {
     let (m, c, w, vl) = (inertia.mass, &inertia.com, &v.angular, &v.linear);
     let moved = (cross3(w, c) + vl) * m;
