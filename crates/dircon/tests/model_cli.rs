@@ -105,3 +105,27 @@ fn bad_input_exits_2_and_names_the_cause() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("does not parse"));
 }
+
+/// `dircon model | head -0`: standard output a pipe that nobody reads. The
+/// tables have no reader, which is no failure: exit 0, no panic (the
+/// `println!` of before panicked with exit 101).
+#[test]
+fn a_reader_that_has_gone_is_no_failure() {
+    for json in [false, true] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_dircon"));
+        cmd.args(["model", "--root", "planar", "--lock", LOCKS]);
+        if json {
+            cmd.arg("--json");
+        }
+        let out = cmd.stdout(writer).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            out.status.success(),
+            "json {json}: {:?}: {stderr}",
+            out.status
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}

@@ -3,6 +3,7 @@
 //! resistance, step lengths and support durations).
 
 use super::Failure;
+use super::console::outln;
 use super::plan::{PlanInputs, check_converged, write};
 use anyhow::anyhow;
 use clap::Args;
@@ -81,13 +82,13 @@ pub fn run(args: CompareArgs) -> Result<(), Failure> {
     std::fs::write(&path, &text)
         .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))?;
     if args.json {
-        println!("{text}");
+        outln!("{text}")?;
     } else {
-        println!("{:<28} {:>14} {:>14}", "", "symmetric", "baseline");
+        outln!("{:<28} {:>14} {:>14}", "", "symmetric", "baseline")?;
         for (label, value) in ROWS {
-            println!("{label:<28} {:>14} {:>14}", value(s), value(b));
+            outln!("{label:<28} {:>14} {:>14}", value(s), value(b))?;
         }
-        println!("  wrote {} and {} figures", path.display(), figures.len());
+        outln!("  wrote {} and {} figures", path.display(), figures.len())?;
     }
     check_converged(&symmetric)?;
     check_converged(&baseline)

@@ -1,12 +1,14 @@
 //! `dircon model`: what the dynamics library makes of a URDF.
 
 use super::Failure;
+use super::console::{self, outln};
 use anyhow::{Context, anyhow};
 use clap::{Args, ValueEnum};
 use dynamics::{
     Data, Model, RootJoint, aba, build_model, crba, frame_placement, nonlinear_effects, rnea,
 };
 use serde_json::{Value, json};
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// The reference biped, built into the binary.
@@ -83,14 +85,13 @@ pub fn run(args: ModelArgs) -> Result<(), Failure> {
     let a = args.a.clone().unwrap_or_else(|| vec![0.0; model.nv]);
     let report = evaluate(&model, &q, &v, &a).map_err(Failure::BadInput)?;
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&report).map_err(|e| Failure::Internal(e.into()))?
-        );
+        )
     } else {
-        print_tables(&model, &report);
+        console::print(tables(&model, &report))
     }
-    Ok(())
 }
 
 fn matrix(m: &nalgebra::DMatrix<f64>) -> Value {
@@ -166,26 +167,45 @@ fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
-fn print_tables(model: &Model, r: &Value) {
-    println!(
+/// `writeln!` into a `String`, which cannot fail.
+macro_rules! push_line {
+    ($s:expr, $($arg:tt)*) => {
+        let _ = writeln!($s, $($arg)*);
+    };
+}
+
+/// The model's tables and its dynamics at the state, as text.
+fn tables(model: &Model, r: &Value) -> String {
+    let mut s = String::new();
+    push_line!(
+        s,
         "model `{}`: root {}, nq = {}, nv = {}",
         model.name,
         r["root"].as_str().unwrap_or(""),
         model.nq,
         model.nv
     );
-    println!(
+    push_line!(
+        s,
         "total mass {:.4} kg, centre of mass {}",
         model.total_mass(),
         fmt_vec(&r["com"])
     );
-    println!(
+    push_line!(
+        s,
         "\n{:<18} {:<10} {:>9} {:>9} {:>8} {:>8} {:>8}",
-        "joint", "kind", "lower", "upper", "vel", "effort", "mass"
+        "joint",
+        "kind",
+        "lower",
+        "upper",
+        "vel",
+        "effort",
+        "mass"
     );
     for j in r["joints"].as_array().into_iter().flatten() {
         let num = |k: &str| j[k].as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
-        println!(
+        push_line!(
+            s,
             "{:<18} {:<10} {:>9} {:>9} {:>8} {:>8} {:>8}",
             j["name"].as_str().unwrap_or(""),
             j["kind"].as_str().unwrap_or(""),
@@ -196,25 +216,27 @@ fn print_tables(model: &Model, r: &Value) {
             num("mass"),
         );
     }
-    println!("\n{:<24} {:<6} position (world, m)", "frame", "kind");
+    push_line!(s, "\n{:<24} {:<6} position (world, m)", "frame", "kind");
     for (name, f) in r["frames"].as_object().into_iter().flatten() {
-        println!(
+        push_line!(
+            s,
             "{:<24} {:<6} {}",
             name,
             f["kind"].as_str().unwrap_or(""),
             fmt_vec(&f["position"])
         );
     }
-    println!("\nq                 {}", fmt_vec(&r["q"]));
-    println!("v                 {}", fmt_vec(&r["v"]));
-    println!("a                 {}", fmt_vec(&r["a"]));
-    println!("nonlinear effects {}", fmt_vec(&r["nonlinear_effects"]));
-    println!("inverse dynamics  {}", fmt_vec(&r["inverse_dynamics"]));
-    println!("ABA               {}", fmt_vec(&r["aba"]));
-    println!("mass matrix:");
+    push_line!(s, "\nq                 {}", fmt_vec(&r["q"]));
+    push_line!(s, "v                 {}", fmt_vec(&r["v"]));
+    push_line!(s, "a                 {}", fmt_vec(&r["a"]));
+    push_line!(s, "nonlinear effects {}", fmt_vec(&r["nonlinear_effects"]));
+    push_line!(s, "inverse dynamics  {}", fmt_vec(&r["inverse_dynamics"]));
+    push_line!(s, "ABA               {}", fmt_vec(&r["aba"]));
+    push_line!(s, "mass matrix:");
     for row in r["mass_matrix"].as_array().into_iter().flatten() {
-        println!("  {}", fmt_vec(row));
+        push_line!(s, "  {}", fmt_vec(row));
     }
+    s
 }
 
 fn fmt_vec(v: &Value) -> String {

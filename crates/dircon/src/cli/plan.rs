@@ -1,6 +1,7 @@
 //! `dircon plan`: one gait, its files and its summary.
 
 use super::Failure;
+use super::console::{self, outln};
 use anyhow::anyhow;
 use clap::Args;
 use dircon::gait::{GaitConfig, GaitKind};
@@ -165,10 +166,10 @@ pub fn run(args: PlanArgs) -> Result<(), Failure> {
     if args.json {
         let text = serde_json::to_string_pretty(&planned.summary)
             .map_err(|e| Failure::Internal(e.into()))?;
-        println!("{text}");
+        outln!("{text}")?;
     } else {
-        print!("{}", planned.summary);
-        println!("  wrote {} files into {}", files.len(), args.out.display());
+        console::print(&planned.summary)?;
+        outln!("  wrote {} files into {}", files.len(), args.out.display())?;
     }
     check_converged(&planned)
 }

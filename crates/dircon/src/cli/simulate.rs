@@ -14,6 +14,7 @@
 //! is written but the gait is not usable), 1 for a bug.
 
 use super::Failure;
+use super::console::{self, outln};
 use anyhow::anyhow;
 use sim::trajectory::TrajectoryError;
 use sim::{Report, SimConfig, SimError, Trajectory};
@@ -113,16 +114,16 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
                     .collect(),
             ),
         };
-        println!("{value:#}");
+        outln!("{value:#}")?;
     } else if !args.quiet {
         for (name, _, report) in &reports {
-            print!("{}", table(name, report));
+            console::print(table(name, report))?;
         }
         if args.compare {
-            print!("{}", comparison(&reports));
+            console::print(comparison(&reports))?;
         }
         for f in &files {
-            println!("  wrote {}", f.display());
+            outln!("  wrote {}", f.display())?;
         }
     }
     fell(&reports)

@@ -9,6 +9,7 @@
 //! a script sees a planner that is not robust.
 
 use super::Failure;
+use super::console::{self, outln};
 use super::plan::{Problem, solve};
 use anyhow::anyhow;
 use clap::Args;
@@ -179,10 +180,10 @@ pub fn run(args: SweepArgs) -> Result<(), Failure> {
         .and_then(|()| std::fs::write(&path, format!("{text}\n")))
         .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))?;
     if args.json {
-        println!("{text}");
+        outln!("{text}")?;
     } else if !args.quiet {
-        print!("{}", table(&report, &runs));
-        println!("  wrote {}", path.display());
+        console::print(table(&report, &runs))?;
+        outln!("  wrote {}", path.display())?;
     }
     let failed = &report["failed_seeds"];
     match failed.as_array().map_or(0, Vec::len) {
