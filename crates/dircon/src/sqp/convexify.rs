@@ -67,6 +67,8 @@ impl QpHessian {
         // `mark[r] == c`.
         let (mut mark, mut slot_of) = (vec![usize::MAX; n], vec![0usize; n]);
         let mut rows: Vec<usize> = Vec::new();
+        // This column's products `(col a, a, b, weight)`, until its slots are known.
+        let mut column_pairs: Vec<(usize, usize, usize, f64)> = Vec::new();
         for c in 0..n {
             rows.clear();
             let mut add = |r: usize, rows: &mut Vec<usize>| {
@@ -77,11 +79,21 @@ impl QpHessian {
             };
             (h.csc.colptr[c]..h.csc.colptr[c + 1]).for_each(|p| add(h.csc.rowval[p], &mut rows));
             add(c, &mut rows);
+            // Each unordered pair of one row's entries once: `J_a J_b` into
+            // `(col a, c)`; two triplets of one row in the same column
+            // (summed duplicates) make the cross term `2 J_a J_b`.
+            column_pairs.clear();
             for &kb in &by_col[c] {
                 for &ka in &by_row[jac.rows[kb]] {
-                    if jac.cols[ka] <= c {
-                        add(jac.cols[ka], &mut rows);
-                    }
+                    let ca = jac.cols[ka];
+                    let weight = match (ca < c, ka.cmp(&kb)) {
+                        (true, _) => 1.0,
+                        (false, std::cmp::Ordering::Equal) if ca == c => 1.0,
+                        (false, std::cmp::Ordering::Less) if ca == c => 2.0,
+                        _ => continue,
+                    };
+                    add(ca, &mut rows);
+                    column_pairs.push((ca, ka, kb, weight));
                 }
             }
             rows.sort_unstable();
@@ -94,21 +106,11 @@ impl QpHessian {
                 h_to_p[p] = slot_of[h.csc.rowval[p]];
             }
             diag_slot[c] = slot_of[c];
-            // Each unordered pair of one row's entries once: `J_a J_b` into
-            // `(col a, c)`; two triplets of one row in the same column
-            // (summed duplicates) make the cross term `2 J_a J_b`.
-            for &kb in &by_col[c] {
-                for &ka in &by_row[jac.rows[kb]] {
-                    let ca = jac.cols[ka];
-                    let weight = match (ca < c, ka.cmp(&kb)) {
-                        (true, _) => 1.0,
-                        (false, std::cmp::Ordering::Equal) if ca == c => 1.0,
-                        (false, std::cmp::Ordering::Less) if ca == c => 2.0,
-                        _ => continue,
-                    };
-                    pairs.push((slot_of[ca], ka, kb, weight));
-                }
-            }
+            pairs.extend(
+                column_pairs
+                    .iter()
+                    .map(|&(ca, ka, kb, w)| (slot_of[ca], ka, kb, w)),
+            );
         }
         let csc = CscPattern {
             nrows: n,
