@@ -100,37 +100,31 @@ fn slow_time_for(rtf: f64) -> u32 {
     (MIN_REAL_TIME_FACTOR / rtf).ceil().max(1.0) as u32
 }
 
-/// Messages by topic and, for those that have one, the runtime's phase.
-fn message_counts(log: &Path) -> BTreeMap<(String, String), usize> {
-    let buf = std::fs::read(log).expect("the runtime's log");
-    let mut counts = BTreeMap::new();
-    for m in mcap::MessageStream::new(&buf).expect("an MCAP file") {
-        let m = m.expect("every message reads");
-        let json: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
-        let phase = json["phase"].as_str().unwrap_or("").to_string();
-        *counts.entry((m.channel.topic.clone(), phase)).or_default() += 1;
-    }
-    counts
-}
-
 /// One `/timing` record: phase, stream sample, slots skipped before it.
 type TimingRecord = (String, Option<u64>, u64);
 
-/// The runtime's `/timing` records by slot `k`.
-fn timing_records(log: &Path) -> BTreeMap<u64, TimingRecord> {
+/// The runtime's log read once: messages by topic and, for those that have
+/// one, the runtime's phase; and the `/timing` records by slot `k`.
+fn log_tally(
+    log: &Path,
+) -> (
+    BTreeMap<(String, String), usize>,
+    BTreeMap<u64, TimingRecord>,
+) {
     let buf = std::fs::read(log).expect("the runtime's log");
-    let mut timing = BTreeMap::new();
+    let (mut counts, mut timing) = (BTreeMap::new(), BTreeMap::new());
     for m in mcap::MessageStream::new(&buf).expect("an MCAP file") {
         let m = m.expect("every message reads");
+        let j: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
+        let phase = j["phase"].as_str().unwrap_or("").to_string();
         if m.channel.topic == "/timing" {
-            let j: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
             let k = j["k"].as_u64().expect("every timing record names its slot");
-            let phase = j["phase"].as_str().unwrap_or("").to_string();
             let skipped = j["skipped_slots"].as_u64().expect("skipped_slots");
-            timing.insert(k, (phase, j["sample"].as_u64(), skipped));
+            timing.insert(k, (phase.clone(), j["sample"].as_u64(), skipped));
         }
+        *counts.entry((m.channel.topic.clone(), phase)).or_default() += 1;
     }
-    timing
+    (counts, timing)
 }
 
 /// The stream's periods the loop ran, from its timing records: the samples
@@ -239,7 +233,7 @@ fn stream_periods_are_counted_with_the_logged_skipped_slots_only() {
 /// in the stream one timing record, one reference and one measured state
 /// per period, a command to every driver and its reply.
 fn assert_log_counts(log: &Path, drivers: usize, stream_periods: usize) {
-    let counts = message_counts(log);
+    let (counts, timing) = log_tally(log);
     let count = |topic: &str, phase: Option<&str>| -> usize {
         let of_phase = |p: &String| phase.is_none_or(|phase| p == phase);
         counts
@@ -253,7 +247,7 @@ fn assert_log_counts(log: &Path, drivers: usize, stream_periods: usize) {
         assert!(count(topic, None) > 0, "no {topic} in the log");
     }
     assert_eq!(count("/robot_description", None), 1);
-    let streamed = streamed_periods(&timing_records(log), stream_periods as u64)
+    let streamed = streamed_periods(&timing, stream_periods as u64)
         .unwrap_or_else(|e| panic!("the stream's periods: {e}")) as usize;
     assert_eq!(count("/timing", Some("stream")), streamed);
     assert_eq!(count("/reference", Some("stream")), streamed);
