@@ -37,8 +37,8 @@ fn jacobian_and_hessian_match_finite_differences() {
     let model = hopper();
     let problem = Dircon::new(&model, drop_and_land(4)).unwrap();
     let mut nlp = DirconNlp::new(problem);
-    // The exact second derivatives (the default projects them far from
-    // feasibility).
+    // The exact second derivatives for every subproblem (the default
+    // gives the interior-point QPs a projection far from feasibility).
     nlp.curvature = Curvature::Exact;
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     let mut rng = StdRng::seed_from_u64(3);
@@ -114,4 +114,74 @@ fn jacobian_and_hessian_match_finite_differences() {
         }
         eprintln!("hessian: worst relative error {worst:.1e}");
     }
+}
+
+/// The Hessian values at `(z, mu)` under `curvature`, and the convex
+/// stand-in that follows them, if any.
+fn hessians(
+    nlp: &mut DirconNlp,
+    curvature: Curvature,
+    z: &[f64],
+    mu: &[f64],
+) -> (Vec<f64>, Option<Vec<f64>>) {
+    nlp.curvature = curvature;
+    let len = nlp.hessian_structure().unwrap().len();
+    let mut exact = vec![0.0; len];
+    nlp.hessian_values(z, 0.7, mu, &mut exact);
+    let mut convex = vec![0.0; len];
+    let given = nlp.convex_hessian_values(z, 0.7, mu, &mut convex);
+    (exact, given.then_some(convex))
+}
+
+#[test]
+fn adaptive_curvature_gives_the_hessian_and_far_from_feasibility_a_projection() {
+    let model = hopper();
+    let mut nlp = DirconNlp::new(Dircon::new(&model, drop_and_land(4)).unwrap());
+    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+    let mut rng = StdRng::seed_from_u64(5);
+    let z = random_point(&nlp.problem, &mut rng);
+    let mu: Vec<f64> = (0..m).map(|_| rng.random_range(-2.0..2.0)).collect();
+    let far = Curvature::Adaptive { threshold: 1e-2 };
+    let (exact, none) = hessians(&mut nlp, Curvature::Exact, &z, &mu);
+    assert!(none.is_none(), "exact curvature has no stand-in");
+    let (projected, none) = hessians(&mut nlp, Curvature::BlockProjected, &z, &mu);
+    assert!(none.is_none(), "projected curvature is its own stand-in");
+    let (adaptive, stand_in) = hessians(&mut nlp, far, &z, &mu);
+    assert_eq!(adaptive, exact, "the shortcut gets the exact Hessian");
+    let stand_in = stand_in.expect("a random point is far from feasible");
+    assert_eq!(stand_in, projected, "the QPs get the block projection");
+    assert_ne!(stand_in, exact);
+    // A stand-in asked for at other multipliers is found afresh.
+    let mu2: Vec<f64> = mu.iter().map(|v| -0.5 * v).collect();
+    let (projected2, _) = hessians(&mut nlp, Curvature::BlockProjected, &z, &mu2);
+    nlp.curvature = far;
+    let mut again = vec![0.0; stand_in.len()];
+    assert!(nlp.convex_hessian_values(&z, 0.7, &mu2, &mut again));
+    assert_eq!(again, projected2);
+    // The constraints' part is positive semidefinite, a sum of projected
+    // blocks (the objective's effort term h u^2 is not convex, and stays).
+    let mut constraints_part = vec![0.0; stand_in.len()];
+    assert!(nlp.convex_hessian_values(&z, 0.0, &mu, &mut constraints_part));
+    let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for (&(r, c), v) in nlp
+        .hessian_structure()
+        .unwrap()
+        .iter()
+        .zip(&constraints_part)
+    {
+        dense[(r, c)] += v;
+        if r != c {
+            dense[(c, r)] += v;
+        }
+    }
+    let eig = nalgebra::SymmetricEigen::new(dense.clone());
+    let scale = dense.abs().max();
+    assert!(
+        eig.eigenvalues.min() > -1e-9 * scale,
+        "{}",
+        eig.eigenvalues.min()
+    );
+    // Once every block nearly holds, the QPs get the Hessian too.
+    let (_, none) = hessians(&mut nlp, Curvature::Adaptive { threshold: 1e9 }, &z, &mu);
+    assert!(none.is_none());
 }

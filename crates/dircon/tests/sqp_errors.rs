@@ -479,6 +479,11 @@ fn bad_input_is_refused_at_the_door() {
     let mut bad = SqpSettings::default();
     bad.qp.refine_below_tol = f64::NAN;
     assert_eq!(refused(bad), "qp.refine_below_tol");
+    for shift_decrease in [0.0, 1.0] {
+        let mut bad = SqpSettings::default();
+        bad.eqp.shift_decrease = shift_decrease;
+        assert_eq!(refused(bad), "eqp.shift_decrease");
+    }
     let mut no_hessian = AdNlp::new(DiskAndHalfPlaneFeasible);
     no_hessian.with_hessian = false;
     let exact = SqpSettings {

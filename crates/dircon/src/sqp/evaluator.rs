@@ -119,6 +119,37 @@ impl<'a, P: Nlp> Evaluator<'a, P> {
         lambda: &[f64],
         values: &mut [f64],
     ) -> Result<(), SqpError> {
+        self.scale_multipliers(lambda);
+        let sw = Stopwatch::start();
+        self.nlp
+            .hessian_values(z, self.scaling.objective, &self.lambda_user, values);
+        sw.stop_into(&mut self.time);
+        self.counters.hessian += 1;
+        self.check(Callback::Hessian, values)
+    }
+
+    /// The caller's convex stand-in for [`Evaluator::hessian`] at the same
+    /// arguments; `false` if it has none (`values` then untouched).
+    pub fn convex_hessian(
+        &mut self,
+        z: &[f64],
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> Result<bool, SqpError> {
+        self.scale_multipliers(lambda);
+        let sw = Stopwatch::start();
+        let given =
+            self.nlp
+                .convex_hessian_values(z, self.scaling.objective, &self.lambda_user, values);
+        sw.stop_into(&mut self.time);
+        if given {
+            self.check(Callback::Hessian, values)?;
+        }
+        Ok(given)
+    }
+
+    /// `lambda_user = S lambda`: the caller's multipliers of the unscaled rows.
+    fn scale_multipliers(&mut self, lambda: &[f64]) {
         for ((lu, l), s) in self
             .lambda_user
             .iter_mut()
@@ -127,12 +158,6 @@ impl<'a, P: Nlp> Evaluator<'a, P> {
         {
             *lu = l * s;
         }
-        let sw = Stopwatch::start();
-        self.nlp
-            .hessian_values(z, self.scaling.objective, &self.lambda_user, values);
-        sw.stop_into(&mut self.time);
-        self.counters.hessian += 1;
-        self.check(Callback::Hessian, values)
     }
 
     fn check(&self, callback: Callback, values: &[f64]) -> Result<(), SqpError> {

@@ -59,6 +59,23 @@ impl HessianModel {
         Ok(())
     }
 
+    /// Exact path: replaces the values by the caller's convex stand-in at
+    /// the same arguments, if it has one (see
+    /// [`Nlp::convex_hessian_values`]); `false` if not (values unchanged).
+    pub fn evaluate_convex<P: Nlp>(
+        &mut self,
+        eval: &mut Evaluator<'_, P>,
+        z: &[f64],
+        lambda: &[f64],
+    ) -> Result<bool, SqpError> {
+        match self {
+            HessianModel::Exact { triplet_values } => {
+                eval.convex_hessian(z, lambda, triplet_values)
+            }
+            HessianModel::Bfgs { .. } => Ok(false),
+        }
+    }
+
     /// Quasi-Newton path: damped BFGS update with step `s` and change of the
     /// Lagrangian gradient `y`.
     pub fn update(&mut self, s: &[f64], y: &[f64]) {

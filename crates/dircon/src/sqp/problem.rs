@@ -80,6 +80,29 @@ pub trait Nlp {
         values.fill(0.0);
     }
 
+    /// A positive semidefinite stand-in for the Hessian of the Lagrangian at
+    /// the same arguments, on the same structure, for the interior-point
+    /// QPs; `false` (the default) when the caller has none, and the solver
+    /// convexifies `hessian_values` itself.
+    ///
+    /// Why two: the equality-QP shortcut needs only the right inertia on
+    /// the active constraints' null space (a shift restores it) and takes
+    /// fast steps with the exact Hessian, while a QP solved with a far
+    /// from convex Hessian needs a shift so large that its steps vanish.
+    /// The solver calls this only after `hessian_values` at the same
+    /// point and multipliers, and only when it falls back to a QP, so a
+    /// caller can keep what `hessian_values` found and convexify that.
+    fn convex_hessian_values(
+        &mut self,
+        z: &[f64],
+        obj_factor: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> bool {
+        let _ = (z, obj_factor, lambda, values);
+        false
+    }
+
     /// A human-readable name of constraint row `i`, used in reports
     /// (for instance `collocation[mode 1][knot 3]`).  Called only when a
     /// report is written, never in the iteration loop.

@@ -138,6 +138,14 @@ pub struct EqpSettings {
     /// correction, beyond which the guess is abandoned (a large change means
     /// the active set has not settled, and Clarabel is the better tool).
     pub max_changes_per_correction: usize,
+    /// Factor applied to the last iteration's Hessian shift for the first
+    /// try (a shift that gives the right inertia is kept). The shift damps
+    /// the steps far from a solution, so how fast it fades sets how soon
+    /// they become Newton steps: on the default gait 19 iterations with a
+    /// third (IPOPT's factor), 14 with a fifth, 11 with a tenth, and a
+    /// twentieth is no faster; starting from zero every time, 87
+    /// (measured; BENCHMARKS.md has the seeds).
+    pub shift_decrease: f64,
 }
 
 impl Default for EqpSettings {
@@ -146,6 +154,7 @@ impl Default for EqpSettings {
             enabled: true,
             max_active_set_changes: 6,
             max_changes_per_correction: usize::MAX,
+            shift_decrease: 0.1,
         }
     }
 }
@@ -360,6 +369,7 @@ impl SqpSettings {
             ("regularization.min", self.regularization.min),
             ("regularization.max", self.regularization.max),
             ("regularization.decrease", self.regularization.decrease),
+            ("eqp.shift_decrease", self.eqp.shift_decrease),
         ];
         for (name, value) in positive {
             if value.is_nan() || value <= 0.0 {
@@ -375,6 +385,7 @@ impl SqpSettings {
             ("penalty.rho", self.penalty.rho),
             ("penalty.steering_fraction", self.penalty.steering_fraction),
             ("regularization.decrease", self.regularization.decrease),
+            ("eqp.shift_decrease", self.eqp.shift_decrease),
         ];
         for (name, value) in below_one {
             if value >= 1.0 {

@@ -4,6 +4,7 @@
 //! through `dynamics` and nothing of gaits: a gait is a [`DirconSpec`].
 
 mod blocks;
+mod curvature;
 mod diagnostics;
 mod error;
 mod guess;
@@ -19,10 +20,11 @@ mod solve;
 mod sparsity;
 pub mod spec;
 
+pub use curvature::Curvature;
 pub use diagnostics::RankReport;
 pub use error::TranscriptionError;
 pub use layout::{ForceSlot, IntervalVars, KnotVars, Layout};
-pub use nlp::{Curvature, DirconNlp};
+pub use nlp::DirconNlp;
 pub use problem::{Dircon, LinearRow};
 pub use solution::{Knot, ModeTrajectory, Trajectory};
 pub use solve::{DirconSolve, solve};

@@ -2,7 +2,7 @@
 //! their Jacobian and the Hessian of the Lagrangian, block by block.
 
 use super::blocks::Block;
-use super::hessian::project_psd;
+use super::curvature::{Curvature, LastHessians};
 use super::point::PointEval;
 use super::problem::{Dircon, HessianDual};
 use super::sparsity::{BlockSparsity, detect};
@@ -72,47 +72,18 @@ impl Dircon {
     }
 }
 
-/// Which curvature of the constraints the Hessian of the Lagrangian holds.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Curvature {
-    /// The exact second derivatives of every block.
-    Exact,
-    /// Each block's multiplier-weighted Hessian projected onto the
-    /// positive semidefinite cone (negative eigenvalues clipped to zero):
-    /// a sum of such blocks is positive semidefinite, so the QP needs no
-    /// large shift. The exact Hessian of the gait is so indefinite far from
-    /// a solution that the solver's convexification shifted it by 1e3 to
-    /// 4e7 and the QP steps vanished (measured).
-    BlockProjected,
-    /// The objective's Hessian only (Gauss-Newton-like).
-    ObjectiveOnly,
-    /// Projected while some block's residual exceeds the threshold, exact
-    /// once every block nearly holds (where the exact Hessian gives fast
-    /// local convergence and projection only linear). On the default gait:
-    /// projected throughout, a QP failure after 121 iterations; exact
-    /// throughout, no convergence in 150; adaptive with the threshold 1e-3,
-    /// 38 iterations, and with the default 1e-2, 17 (in the iterations
-    /// between, the projected steps were all accepted in full and cut the
-    /// violation by only a tenth to a quarter each).
-    Adaptive { threshold: f64 },
-}
-
-impl Default for Curvature {
-    fn default() -> Self {
-        Curvature::Adaptive { threshold: 1e-2 }
-    }
-}
-
 /// [`Dircon`] with its evaluation caches, as the solver sees it.
 pub struct DirconNlp {
     pub problem: Dircon,
     pub curvature: Curvature,
-    evals: Vec<BlockEval>,
+    pub(super) evals: Vec<BlockEval>,
     cached_z: Option<Vec<f64>>,
     /// One dual-number workspace per Hessian thread.
-    dual_workspaces: Vec<PointEval<HessianDual>>,
+    pub(super) dual_workspaces: Vec<PointEval<HessianDual>>,
     /// Each block's true Jacobian entries.
-    sparsity: Vec<BlockSparsity>,
+    pub(super) sparsity: Vec<BlockSparsity>,
+    /// The blocks' exact Hessians of the last `hessian_values` call.
+    pub(super) last_hessians: Option<LastHessians>,
 }
 
 /// Threads of the Hessian evaluation: the blocks' Hessians are independent
@@ -138,10 +109,11 @@ impl DirconNlp {
             cached_z: None,
             dual_workspaces,
             sparsity,
+            last_hessians: None,
         }
     }
 
-    fn ensure(&mut self, z: &[f64]) {
+    pub(super) fn ensure(&mut self, z: &[f64]) {
         if self.cached_z.as_deref() == Some(z) {
             return;
         }
@@ -149,6 +121,7 @@ impl DirconNlp {
             self.problem.eval_block(b, z, ev);
         }
         self.cached_z = Some(z.to_vec());
+        self.last_hessians = None;
     }
 }
 
@@ -250,81 +223,17 @@ impl Nlp for DirconNlp {
     }
 
     fn hessian_values(&mut self, z: &[f64], obj_factor: f64, lambda: &[f64], values: &mut [f64]) {
-        self.ensure(z);
-        let no = self.problem.objective.hessian_structure().len();
-        self.problem
-            .objective
-            .hessian_values(z, obj_factor, &mut values[..no]);
-        let project = match self.curvature {
-            Curvature::BlockProjected => true,
-            Curvature::Adaptive { threshold } => {
-                self.evals.iter().zip(&self.problem.blocks).any(|(ev, b)| {
-                    ev.r.iter()
-                        .zip(b.lower.iter().zip(&b.upper))
-                        .any(|(&r, (&lo, &hi))| lo - r > threshold || r - hi > threshold)
-                })
-            }
-            Curvature::Exact => false,
-            Curvature::ObjectiveOnly => {
-                values[no..].fill(0.0);
-                return;
-            }
-        };
-        // Each block's multipliers: its rows' slice of `lambda`.
-        let mut rows = Vec::with_capacity(self.evals.len());
-        let mut row = 0;
-        for ev in &self.evals {
-            rows.push(row..row + ev.r.len());
-            row += ev.r.len();
-        }
-        let nb = self.evals.len();
-        let threads = self.dual_workspaces.len().max(1);
-        let (problem, evals, sparsity) = (&self.problem, &self.evals, &self.sparsity);
-        // Thread `t` takes blocks `t, t + threads, ...`: the blocks come in
-        // runs of one kind (a mode's dynamics, then its collocation, ...),
-        // whose costs differ severalfold, so contiguous halves would not
-        // balance.
-        let mut hessians: Vec<Option<DMatrix<f64>>> = vec![None; nb];
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = self
-                .dual_workspaces
-                .iter_mut()
-                .enumerate()
-                .map(|(t, ws)| {
-                    let rows = &rows;
-                    scope.spawn(move || {
-                        (t..nb)
-                            .step_by(threads)
-                            .map(|b| {
-                                let mu = &lambda[rows[b].clone()];
-                                if mu.iter().all(|m| *m == 0.0) {
-                                    return (b, None);
-                                }
-                                let shape = &sparsity[b].hessian;
-                                let h = problem.block_hessian(ws, b, &evals[b], mu, shape);
-                                let h = match project {
-                                    true => project_psd(&h, &shape.live),
-                                    false => h,
-                                };
-                                (b, Some(h))
-                            })
-                            .collect::<Vec<_>>()
-                    })
-                })
-                .collect();
-            for handle in handles {
-                for (b, h) in handle.join().expect("a Hessian thread panicked") {
-                    hessians[b] = h;
-                }
-            }
-        });
-        let mut k = no;
-        for (h, sp) in hessians.iter().zip(&self.sparsity) {
-            for &(i, j) in &sp.hessian.entries {
-                values[k] = h.as_ref().map_or(0.0, |h| h[(i, j)]);
-                k += 1;
-            }
-        }
+        self.lagrangian_hessian(z, obj_factor, lambda, values);
+    }
+
+    fn convex_hessian_values(
+        &mut self,
+        z: &[f64],
+        obj_factor: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> bool {
+        self.convex_lagrangian_hessian(z, obj_factor, lambda, values)
     }
 
     fn constraint_name(&self, i: usize) -> Option<String> {

@@ -10,15 +10,15 @@
 //! multipliers warm-started), converges: the first problem is close to a
 //! fixed-grid collocation, the second starts near its answer.
 //!
-//! Curvature stages: with the adaptive curvature the solver switches to
-//! the exact Hessian once the constraints nearly hold and converges
-//! quickly, but near the solution its line search can stall at the noise
-//! level of the violation with the complementarity just above tolerance
-//! (measured on the gait: 1.2e-6 after 55 iterations). A polishing stage
-//! with the projected curvature from that point, multipliers warm-started,
-//! then ends it in a few iterations.
+//! Curvature stages: should the adaptive curvature not converge (an
+//! earlier version's line search stalled near the gait's solution at the
+//! noise level of the violation, the complementarity just above
+//! tolerance: 1.2e-6 after 55 iterations), a polishing stage with the
+//! projected curvature from that point, multipliers warm-started, ends it
+//! in a few iterations.
 
-use super::nlp::{Curvature, DirconNlp};
+use super::curvature::Curvature;
+use super::nlp::DirconNlp;
 use crate::sqp::{SqpError, SqpSettings, SqpSolution, SqpSolver, Timings, WarmStart};
 
 /// What [`solve`] did.

@@ -64,7 +64,7 @@ impl Run<'_> {
         let mut min_delta = 0.0;
         let mut mode = StepMode::Any;
         for retry in 0..4 {
-            let step = match self.compute_step(min_delta, mode, log)? {
+            let step = match self.compute_step(eval, min_delta, mode, log)? {
                 StepOutcome::Step(step) => step,
                 StepOutcome::LocallyInfeasible => return Ok(Err(SqpStatus::LocalInfeasibility)),
                 StepOutcome::Failed(status) => return Ok(Err(status)),

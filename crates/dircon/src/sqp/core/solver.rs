@@ -319,6 +319,9 @@ pub(crate) struct Run<'s> {
     pub residuals: KktResiduals,
     /// Last Hessian shift of the shortcut.
     pub eqp_delta: f64,
+    /// Whether `hess_csc` holds the caller's convex stand-in (see
+    /// [`Run::use_convex_hessian`]) rather than the Hessian.
+    pub hess_convex: bool,
     /// In the restoration phase: the violation when it began.
     pub restoration: Option<f64>,
     /// Smallest violation seen, and the iteration it was seen.
@@ -354,6 +357,7 @@ impl<'s> Run<'s> {
             guess: None,
             residuals: KktResiduals::default(),
             eqp_delta: 0.0,
+            hess_convex: false,
             restoration: None,
             best_violation: f64::INFINITY,
             last_violation_progress: 0,
@@ -451,6 +455,27 @@ impl<'s> Run<'s> {
         }
         self.hessian
             .csc_values(&self.solver.hess_pattern, &mut self.hess_csc);
+        self.hess_convex = false;
+        Ok(())
+    }
+
+    /// For the rest of the iteration, the model Hessian is the caller's
+    /// convex stand-in, if it has one: called before the first
+    /// interior-point QP of an iteration (the shortcut keeps the Hessian).
+    pub fn use_convex_hessian<P: Nlp>(
+        &mut self,
+        eval: &mut Evaluator<'_, P>,
+    ) -> Result<(), SqpError> {
+        if self.hess_convex
+            || !self
+                .hessian
+                .evaluate_convex(eval, &self.it.z, &self.it.lambda)?
+        {
+            return Ok(());
+        }
+        self.hessian
+            .csc_values(&self.solver.hess_pattern, &mut self.hess_csc);
+        self.hess_convex = true;
         Ok(())
     }
 

@@ -2,7 +2,9 @@
 //!
 //! 1. The equality-QP shortcut on the last step's active set (faer), when
 //!    enabled: one sparse LDL^T, verified as a QP solution.
-//! 2. Otherwise the Clarabel QP with the convexified Hessian.  An unbounded
+//! 2. Otherwise the Clarabel QP with the convexified Hessian (the caller's
+//!    convex stand-in when it has one, `Nlp::convex_hessian_values`, from
+//!    here to the end of the iteration).  An unbounded
 //!    QP (a positive semidefinite Hessian with a descent direction along
 //!    its null space) gets a larger shift and is solved again.
 //! 3. If the linearisation is inconsistent (Clarabel: primal infeasible) or
@@ -16,8 +18,10 @@
 use super::super::convexify::QpHessian;
 use super::super::eqp::{EqpData, linearized_violation, model_value, solve_eqp};
 use super::super::error::SqpError;
+use super::super::evaluator::Evaluator;
 use super::super::info::{StepSource, Stopwatch};
 use super::super::pattern::{dot, norm_inf};
+use super::super::problem::Nlp;
 use super::super::qp::{ActiveSet, ClarabelQp, QpData, QpObjective, QpSolution, QpStatus};
 use super::super::solution::SqpStatus;
 use super::solver::Run;
@@ -74,8 +78,9 @@ impl Run<'_> {
 
     /// Computes a step; `min_delta` forces a Hessian shift (line-search
     /// retries), `mode` chooses the subproblems allowed.
-    pub fn compute_step<L: IterationLog>(
+    pub fn compute_step<P: Nlp, L: IterationLog>(
         &mut self,
+        eval: &mut Evaluator<'_, P>,
         min_delta: f64,
         mode: StepMode,
         log: &mut L,
@@ -88,6 +93,7 @@ impl Run<'_> {
         {
             return Ok(StepOutcome::Step(step));
         }
+        self.use_convex_hessian(eval)?;
         let tol = self.qp_tolerance();
         let mut p = vec![0.0; self.solver.convexifier.nnz()];
         let mut delta_min = min_delta;
@@ -198,7 +204,7 @@ impl Run<'_> {
             &settings.eqp,
             &settings.regularization,
             &mut w,
-            self.eqp_delta / 3.0,
+            self.eqp_delta * settings.eqp.shift_decrease,
         );
         let seconds = sw.stop_into(&mut self.info.linalg_time).as_secs_f64();
         let e = match result {
