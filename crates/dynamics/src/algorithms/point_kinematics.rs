@@ -47,6 +47,9 @@ pub struct PointKinematics<T> {
     ang: Vec<Vector3<T>>,
     /// `T[j][k]`, row-major over chain positions.
     t: Vec<Vector3<T>>,
+    /// Workspace of [`point_kinematics`]: its sums `omega` and `u`.
+    omega: Vec<Vector3<T>>,
+    u: Vec<Vector3<T>>,
 }
 
 impl<T: Scalar> PointKinematics<T> {
@@ -88,6 +91,8 @@ impl<T: Scalar> PointKinematics<T> {
             lin: vec![Vector3::zeros(); l],
             ang: vec![Vector3::zeros(); l],
             t: vec![Vector3::zeros(); l * l],
+            omega: vec![Vector3::zeros(); l],
+            u: vec![Vector3::zeros(); l],
         })
     }
 
@@ -119,7 +124,7 @@ impl<T: Scalar> PointKinematics<T> {
 /// products `T` that [`PointKinematics::add_jt_force_derivative`] needs
 /// (O(chain^2)); the joint placements in `data` must be those of the
 /// current `q`. What the dynamics rows need; the velocity, acceleration
-/// and their derivatives ([`point_kinematics`], O(chain^3)) only the
+/// and their derivatives ([`point_kinematics`], O(chain^2)) only the
 /// contact rows.
 pub fn point_jacobian<T: Scalar>(
     model: &Model<T>,
@@ -181,6 +186,22 @@ pub fn point_kinematics<T: Scalar>(
         m.fill(T::zero());
     }
     let two: T = crate::spatial::cst(2.0);
+    // The velocity-squared part of d pddot/dq_m, sum over pairs (a <= b) of
+    // the pair's weight (2 off the diagonal) times v_a v_b dT[a][b]/dq_m,
+    // split by the module's formula into two sums that factor:
+    //   sum_b omega_b x T[b][m], omega_b = v_b (v_b w_b + 2 sum_{a<b} v_a w_a),
+    //   sum_{a>=m} (w_m x w_a) x u_a, u_a = v_a (v_a J_a + 2 sum_{b>a} v_b J_b),
+    // O(chain^2) instead of the pairs' O(chain^3).
+    let mut prefix = Vector3::zeros();
+    for b in 0..l {
+        pk.omega[b] = (pk.ang[b] * vc(b) + prefix * two) * vc(b);
+        prefix += pk.ang[b] * vc(b);
+    }
+    let mut suffix = Vector3::zeros();
+    for a in (0..l).rev() {
+        pk.u[a] = (pk.lin[a] * vc(a) + suffix * two) * vc(a);
+        suffix += pk.lin[a] * vc(a);
+    }
     for m in 0..l {
         let col = pk.chain[m];
         let mut dv_q = Vector3::zeros();
@@ -189,15 +210,10 @@ pub fn point_kinematics<T: Scalar>(
         for c in 0..l {
             dv_q += pk.tt(c, m) * vc(c);
             da_v += pk.tt(m, c) * (vc(c) * two);
-            da_q += pk.tt(c, m) * ac(c);
-            for d in 0..l {
-                let (lo, hi) = if c <= d { (c, d) } else { (d, c) };
-                let mut dt = cross3(&pk.ang[lo], &pk.tt(hi, m));
-                if m <= lo {
-                    dt += cross3(&cross3(&pk.ang[m], &pk.ang[lo]), &pk.lin[hi]);
-                }
-                da_q += dt * (vc(c) * vc(d));
-            }
+            da_q += pk.tt(c, m) * ac(c) + cross3(&pk.omega[c], &pk.tt(c, m));
+        }
+        for a in m..l {
+            da_q += cross3(&cross3(&pk.ang[m], &pk.ang[a]), &pk.u[a]);
         }
         for r in 0..3 {
             pk.dvel_dq[(r, col)] = dv_q[r];
