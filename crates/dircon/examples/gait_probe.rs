@@ -11,7 +11,10 @@
 //!   equality rows;
 //! - `PROBE_MULT=1` the largest multipliers at the solution and the rank
 //!   there;
-//! - `PROBE_TIME=1` times the derivative evaluations (and stops);
+//! - `PROBE_TIME=1` times the derivative evaluations (and stops),
+//!   `PROBE_REPS=N` Hessian evaluations of it (default 5);
+//! - `PROBE_TOL_LOOSE`, `PROBE_MAX_CORR`, `PROBE_SHIFT` set the solver's
+//!   `qp.tol_loose`, `eqp.max_active_set_changes`, `eqp.shift_decrease`;
 //! - `PROBE_SPARSE=1` checks the sparse Jacobian against central
 //!   differences (and stops).
 use dircon::gait::*;
@@ -104,13 +107,17 @@ fn main() {
             }
             let tj = t.elapsed().as_secs_f64() / 5.0;
             let t = std::time::Instant::now();
-            for _ in 0..5 {
+            let reps: usize = std::env::var("PROBE_REPS")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(5);
+            for _ in 0..reps {
                 nlp.hessian_values(&z, 1.0, &mu, &mut hv);
             }
             println!(
                 "{curv:?}: c+J {:.1} ms, H {:.1} ms",
                 1e3 * tj,
-                1e3 * t.elapsed().as_secs_f64() / 5.0
+                1e3 * t.elapsed().as_secs_f64() / reps as f64
             );
         }
         return;
@@ -161,6 +168,16 @@ fn main() {
         max_iter: 150,
         ..SqpSettings::default()
     };
+    let number = |name: &str| std::env::var(name).ok().map(|v| v.parse().unwrap());
+    if let Some(v) = number("PROBE_TOL_LOOSE") {
+        settings.qp.tol_loose = v;
+    }
+    if let Some(v) = number("PROBE_MAX_CORR") {
+        settings.eqp.max_active_set_changes = v as usize;
+    }
+    if let Some(v) = number("PROBE_SHIFT") {
+        settings.eqp.shift_decrease = v;
+    }
     if std::env::var("PROBE_QP").as_deref() == Ok("faer") {
         settings.qp.linear_solver = dircon::sqp::QpLinearSolver::Faer;
     }

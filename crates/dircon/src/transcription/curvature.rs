@@ -2,10 +2,8 @@
 //! exact Hessian, found on two threads, and the projected stand-in that the
 //! interior-point QPs get far from feasibility.
 
-use super::hessian::project_psd;
+use super::hessian::{HessianWorkspace, project_psd};
 use super::nlp::DirconNlp;
-use super::point::PointEval;
-use super::problem::HessianDual;
 use nalgebra::DMatrix;
 
 /// Which curvature of the constraints the Hessian of the Lagrangian holds.
@@ -189,13 +187,9 @@ impl DirconNlp {
 /// thread `t` takes blocks `t, t + threads, ...`, because the blocks come in
 /// runs of one kind (a mode's dynamics, then its collocation, ...) whose
 /// costs differ severalfold, and contiguous halves did not balance.
-fn on_threads<F>(
-    workspaces: &mut [PointEval<HessianDual>],
-    nb: usize,
-    f: F,
-) -> Vec<Option<DMatrix<f64>>>
+fn on_threads<F>(workspaces: &mut [HessianWorkspace], nb: usize, f: F) -> Vec<Option<DMatrix<f64>>>
 where
-    F: Fn(&mut PointEval<HessianDual>, usize) -> Option<DMatrix<f64>> + Sync,
+    F: Fn(&mut HessianWorkspace, usize) -> Option<DMatrix<f64>> + Sync,
 {
     let threads = workspaces.len().max(1);
     let mut out: Vec<Option<DMatrix<f64>>> = vec![None; nb];

@@ -1,23 +1,48 @@
-//! Each block's Hessian of `mu^T r`, exactly: dual numbers seeded along
-//! the point inputs `q` and `v` run through the analytic first
-//! derivatives, then the congruence with the block's map `A`, the map's
+//! Each block's Hessian of `mu^T r`, exactly: the point's curvature in
+//! its inputs `y`, then the congruence with the block's map `A`, the map's
 //! own curvature and the row scale.
 //!
 //! Every second derivative of a block involves `q` or `v` (the rows are
-//! affine in accelerations, forces and inputs), so seeding those suffices;
-//! and only the seeds whose Hessian row is not identically zero are run.
-//! On the gait a foot's height depends on the base pitch and that leg's
-//! three joints only, so the frame-bound blocks seed 4 inputs and the
-//! contact blocks 8 (the same four positions and velocities), one pass of
-//! nine directions instead of two; the dynamics and collocation blocks
-//! keep all 18. Which seeds, and which entries survive, is found once at a
-//! generic point (`sparsity.rs`).
+//! affine in accelerations, forces and inputs), and the rows are at most
+//! quadratic in `v` (rigid-body dynamics and point kinematics are), so:
+//! - the columns of the `q` seeds come from dual numbers seeded along
+//!   them, run through the analytic first derivatives;
+//! - the columns of the `v` seeds from differences of the `f64` first
+//!   derivatives at `v` and `v + e_j`, exact because every derivative but
+//!   the `q` ones is affine in `v` (the `q` rows of those columns are the
+//!   `q` columns' by symmetry). One `f64` evaluation costs a tenth of a
+//!   dual pass of nine directions: the dynamics and collocation blocks
+//!   went from two dual passes to one.
+//!
+//! Only the seeds whose Hessian row is not identically zero are run. On
+//! the gait a foot's height depends on the base pitch and that leg's three
+//! joints only, so the frame-bound blocks seed 4 inputs and the contact
+//! blocks 8 (the same four positions and velocities): seeds that fit one
+//! dual pass all take it. Which seeds, and
+//! which entries survive, is found once at a generic point
+//! (`sparsity.rs`).
 
 use super::nlp::BlockEval;
 use super::point::PointEval;
 use super::problem::{Dircon, HESSIAN_CHUNK, HessianDual};
 use nalgebra::{DMatrix, DVector, SVector};
 use num_dual::Derivative;
+
+/// One Hessian thread's evaluators: over dual numbers for the `q` seeds,
+/// over `f64` for the `v` differences.
+pub(crate) struct HessianWorkspace {
+    pub dual: PointEval<HessianDual>,
+    pub real: PointEval<f64>,
+}
+
+impl HessianWorkspace {
+    pub fn new(model: &dynamics::Model, frames: &[usize]) -> dynamics::Result<Self> {
+        Ok(Self {
+            dual: PointEval::new(model, frames)?,
+            real: PointEval::new(model, frames)?,
+        })
+    }
+}
 
 /// What a block's Hessian evaluation needs to know of its structure.
 #[derive(Clone, Debug)]
@@ -44,23 +69,32 @@ impl HessianShape {
 }
 
 impl Dircon {
-    /// `sum_r mu_r d2 r / dy2` at the block's point inputs, from the dual
-    /// passes over `seeds`; NaN if the model evaluation fails.
+    /// `sum_r mu_r d2 r / dy2` at the block's point inputs `ev.y` (the
+    /// module explains how), over `seeds`; NaN if the model evaluation
+    /// fails.
     pub(crate) fn point_hessian(
         &self,
-        ev_dual: &mut PointEval<HessianDual>,
+        ws: &mut HessianWorkspace,
         b: usize,
-        y_re: &[f64],
+        ev: &BlockEval,
         mu: &[f64],
         seeds: &[usize],
     ) -> DMatrix<f64> {
         let block = &self.blocks[b];
+        let (y_re, nv) = (&ev.y[..], block.dims.nv);
         let ny = y_re.len();
         let mut hy = DMatrix::<f64>::zeros(ny, ny);
+        // Seeds that fit one dual pass all take it (the differences would
+        // only add evaluations).
+        let (q_seeds, v_seeds): (Vec<usize>, Vec<usize>) = if seeds.len() <= HESSIAN_CHUNK {
+            (seeds.to_vec(), Vec::new())
+        } else {
+            seeds.iter().partition(|&&s| s < nv)
+        };
         let mut y: Vec<HessianDual> = y_re.iter().map(|&v| HessianDual::from_re(v)).collect();
         let mut r = vec![HessianDual::from_re(0.0); block.rows()];
         let mut jr = DMatrix::from_element(block.rows(), ny, HessianDual::from_re(0.0));
-        for chunk in seeds.chunks(HESSIAN_CHUNK) {
+        for chunk in q_seeds.chunks(HESSIAN_CHUNK) {
             for (yi, &v) in y.iter_mut().zip(y_re) {
                 *yi = HessianDual::from_re(v);
             }
@@ -69,7 +103,7 @@ impl Dircon {
                 e[k] = 1.0;
                 y[s] = HessianDual::new(y_re[s], Derivative::some(e));
             }
-            if block.rows_at(ev_dual, &y, &mut r, &mut jr).is_err() {
+            if block.rows_at(&mut ws.dual, &y, &mut r, &mut jr).is_err() {
                 hy.fill(f64::NAN);
                 return hy;
             }
@@ -84,6 +118,31 @@ impl Dircon {
                         }
                     }
                 }
+            }
+        }
+        let mut y_shift = y_re.to_vec();
+        let mut r_shift = vec![0.0; block.rows()];
+        let mut jr_shift = DMatrix::<f64>::zeros(block.rows(), ny);
+        for &s in &v_seeds {
+            y_shift[s] = y_re[s] + 1.0;
+            let failed = block
+                .rows_at(&mut ws.real, &y_shift, &mut r_shift, &mut jr_shift)
+                .is_err();
+            y_shift[s] = y_re[s];
+            if failed {
+                hy.fill(f64::NAN);
+                return hy;
+            }
+            for j in 0..nv {
+                hy[(j, s)] = hy[(s, j)];
+            }
+            for j in nv..ny {
+                hy[(j, s)] = mu
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, m)| **m != 0.0)
+                    .map(|(row, m)| m * (jr_shift[(row, j)] - ev.jr[(row, j)]))
+                    .sum();
             }
         }
         // Rows of the seeds from symmetry where the partner is unseeded;
@@ -106,16 +165,16 @@ impl Dircon {
     }
 
     /// Block `b`'s Hessian `sum_r mu_r d2 r / dz2` (dense, local order)
-    /// in the dual-number workspace `ev_dual` (one per thread).
+    /// in the workspace `ws` (one per thread).
     pub(crate) fn block_hessian(
         &self,
-        ev_dual: &mut PointEval<HessianDual>,
+        ws: &mut HessianWorkspace,
         b: usize,
         ev: &BlockEval,
         mu: &[f64],
         shape: &HessianShape,
     ) -> DMatrix<f64> {
-        let hy = self.point_hessian(ev_dual, b, &ev.y, mu, &shape.seeds);
+        let hy = self.point_hessian(ws, b, ev, mu, &shape.seeds);
         let g = point_gradient(ev, mu);
         let mut hz = self.curvature_in_z(b, ev, &g, &hy);
         self.add_row_scale_arrow(b, ev, &g, &mut hz);

@@ -3,8 +3,8 @@
 
 use super::blocks::Block;
 use super::curvature::{Curvature, LastHessians};
-use super::point::PointEval;
-use super::problem::{Dircon, HessianDual};
+use super::hessian::HessianWorkspace;
+use super::problem::Dircon;
 use super::sparsity::{BlockSparsity, detect};
 use crate::sqp::Nlp;
 use nalgebra::DMatrix;
@@ -79,7 +79,7 @@ pub struct DirconNlp {
     pub(super) evals: Vec<BlockEval>,
     cached_z: Option<Vec<f64>>,
     /// One dual-number workspace per Hessian thread.
-    pub(super) dual_workspaces: Vec<PointEval<HessianDual>>,
+    pub(super) dual_workspaces: Vec<HessianWorkspace>,
     /// Each block's true Jacobian entries.
     pub(super) sparsity: Vec<BlockSparsity>,
     /// The blocks' exact Hessians of the last `hessian_values` call.
@@ -95,9 +95,9 @@ fn hessian_threads() -> usize {
 impl DirconNlp {
     pub fn new(mut problem: Dircon) -> Self {
         let mut evals = problem.new_block_evals();
-        let mut dual_workspaces: Vec<PointEval<HessianDual>> = (0..hessian_threads())
+        let mut dual_workspaces: Vec<HessianWorkspace> = (0..hessian_threads())
             .map(|_| {
-                PointEval::new(&problem.model, &problem.point_frames)
+                HessianWorkspace::new(&problem.model, &problem.point_frames)
                     .expect("the problem's frames were checked when it was built")
             })
             .collect();

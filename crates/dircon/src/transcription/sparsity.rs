@@ -17,10 +17,9 @@
 //! now (the inputs `u` enter linearly and drop out; a foot's kinematics
 //! touch only the pitch and that leg's joints).
 
-use super::hessian::{HessianShape, point_gradient};
+use super::hessian::{HessianShape, HessianWorkspace, point_gradient};
 use super::nlp::BlockEval;
-use super::point::PointEval;
-use super::problem::{Dircon, HessianDual};
+use super::problem::Dircon;
 
 /// What one block keeps.
 #[derive(Clone, Debug)]
@@ -56,7 +55,7 @@ fn generic_point(p: &Dircon) -> Vec<f64> {
 pub(crate) fn detect(
     p: &mut Dircon,
     evals: &mut [BlockEval],
-    ws: &mut PointEval<HessianDual>,
+    ws: &mut HessianWorkspace,
 ) -> Vec<BlockSparsity> {
     let z = generic_point(p);
     let mut out = Vec::with_capacity(evals.len());
@@ -79,15 +78,10 @@ pub(crate) fn detect(
 }
 
 /// Block `b`'s Hessian shape, from its dense one at the point of `ev`.
-fn hessian_shape(
-    p: &Dircon,
-    b: usize,
-    ev: &BlockEval,
-    ws: &mut PointEval<HessianDual>,
-) -> HessianShape {
+fn hessian_shape(p: &Dircon, b: usize, ev: &BlockEval, ws: &mut HessianWorkspace) -> HessianShape {
     let dense = HessianShape::dense(&p.blocks[b]);
     let mu: Vec<f64> = (0..ev.r.len()).map(|r| 0.5 + scatter(r + 31 * b)).collect();
-    let hy = p.point_hessian(ws, b, &ev.y, &mu, &dense.seeds);
+    let hy = p.point_hessian(ws, b, ev, &mu, &dense.seeds);
     let nonzero_row = |h: &nalgebra::DMatrix<f64>, i: usize| h.row(i).iter().any(|&x| x != 0.0);
     let seeds = dense
         .seeds
