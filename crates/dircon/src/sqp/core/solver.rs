@@ -125,15 +125,29 @@ impl SqpSolver {
             .iter()
             .map(|k| *k == BoundKind::Equal)
             .collect();
-        let convexifier = Convexifier::new(&hess_pattern, &structure.jac, &equality_rows)
-            .map_err(SqpError::QpSetup)?;
-        let qp = ClarabelQp::new(
-            &structure,
-            &convexifier.qp_hessian,
-            settings.qp.always_elastic,
-            &settings.qp,
-        );
-        let kkt = KktSystem::new(&hess_pattern, &structure.jac).map_err(SqpError::QpSetup)?;
+        // The interior-point QP's structures and the shortcut's KKT system
+        // are independent, and each was about 15 ms of the gait's set-up
+        // (its symbolic factorisations): one on another thread.
+        let (qp_parts, kkt) = std::thread::scope(|scope| {
+            let kkt = scope.spawn(|| KktSystem::new(&hess_pattern, &structure.jac));
+            let qp_parts = Convexifier::new(&hess_pattern, &structure.jac, &equality_rows).map(
+                |convexifier| {
+                    let qp = ClarabelQp::new(
+                        &structure,
+                        &convexifier.qp_hessian,
+                        settings.qp.always_elastic,
+                        &settings.qp,
+                    );
+                    (convexifier, qp)
+                },
+            );
+            (
+                qp_parts,
+                kkt.join().expect("the KKT set-up thread panicked"),
+            )
+        });
+        let (convexifier, qp) = qp_parts.map_err(SqpError::QpSetup)?;
+        let kkt = kkt.map_err(SqpError::QpSetup)?;
         Ok(Self {
             structure,
             settings,
