@@ -119,11 +119,7 @@ impl<'a, P: Nlp> Evaluator<'a, P> {
         lambda: &[f64],
         values: &mut [f64],
     ) -> Result<(), SqpError> {
-        self.scale_multipliers(lambda);
-        let sw = Stopwatch::start();
-        self.nlp
-            .hessian_values(z, self.scaling.objective, &self.lambda_user, values);
-        sw.stop_into(&mut self.time);
+        self.timed_lagrangian(lambda, |nlp, s, l| nlp.hessian_values(z, s, l, values));
         self.counters.hessian += 1;
         self.check(Callback::Hessian, values)
     }
@@ -136,16 +132,28 @@ impl<'a, P: Nlp> Evaluator<'a, P> {
         lambda: &[f64],
         values: &mut [f64],
     ) -> Result<bool, SqpError> {
-        self.scale_multipliers(lambda);
-        let sw = Stopwatch::start();
-        let given =
-            self.nlp
-                .convex_hessian_values(z, self.scaling.objective, &self.lambda_user, values);
-        sw.stop_into(&mut self.time);
+        let given = self.timed_lagrangian(lambda, |nlp, s, l| {
+            nlp.convex_hessian_values(z, s, l, values)
+        });
         if given {
             self.check(Callback::Hessian, values)?;
         }
         Ok(given)
+    }
+
+    /// `call(nlp, objective scale, caller's multipliers)`, timed: the two
+    /// Hessian callbacks take the Lagrangian's weights in the caller's
+    /// units.
+    fn timed_lagrangian<R>(
+        &mut self,
+        lambda: &[f64],
+        call: impl FnOnce(&mut P, f64, &[f64]) -> R,
+    ) -> R {
+        self.scale_multipliers(lambda);
+        let sw = Stopwatch::start();
+        let out = call(self.nlp, self.scaling.objective, &self.lambda_user);
+        sw.stop_into(&mut self.time);
+        out
     }
 
     /// `lambda_user = S lambda`: the caller's multipliers of the unscaled rows.
