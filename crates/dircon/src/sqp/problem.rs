@@ -80,10 +80,12 @@ pub trait Nlp {
         values.fill(0.0);
     }
 
-    /// A positive semidefinite stand-in for the Hessian of the Lagrangian at
-    /// the same arguments, on the same structure, for the interior-point
-    /// QPs; `false` (the default) when the caller has none, and the solver
-    /// convexifies `hessian_values` itself.
+    /// A stand-in for the Hessian of the Lagrangian at the same arguments,
+    /// on the same structure, nearer to convex (for instance each term's
+    /// curvature projected onto the positive semidefinite cone), for the
+    /// interior-point QPs; `false` (the default) when the caller has none.
+    /// Either way the solver convexifies what the QPs get (a shift where
+    /// it is still indefinite).
     ///
     /// Why two: the equality-QP shortcut needs only the right inertia on
     /// the active constraints' null space (a shift restores it) and takes

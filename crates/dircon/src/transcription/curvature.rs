@@ -74,11 +74,13 @@ impl DirconNlp {
             return;
         }
         self.scatter_blocks(&exact, &mut values[no..]);
-        self.last_hessians = Some(LastHessians {
-            obj_factor,
-            lambda: lambda.to_vec(),
-            blocks: exact,
-        });
+        if matches!(self.curvature, Curvature::Adaptive { .. }) {
+            self.last_hessians = Some(LastHessians {
+                obj_factor,
+                lambda: lambda.to_vec(),
+                blocks: exact,
+            });
+        }
     }
 
     /// The projected stand-in for the interior-point QPs (see
@@ -145,7 +147,7 @@ impl DirconNlp {
             row += ev.r.len();
         }
         let (problem, evals, sparsity) = (&self.problem, &self.evals, &self.sparsity);
-        let mut workspaces = std::mem::take(&mut self.dual_workspaces);
+        let mut workspaces = std::mem::take(&mut self.hessian_workspaces);
         let out = on_threads(&mut workspaces, evals.len(), |ws, b| {
             let mu = &lambda[rows[b].clone()];
             if mu.iter().all(|m| *m == 0.0) {
@@ -153,7 +155,7 @@ impl DirconNlp {
             }
             Some(problem.block_hessian(ws, b, &evals[b], mu, &sparsity[b].hessian))
         });
-        self.dual_workspaces = workspaces;
+        self.hessian_workspaces = workspaces;
         out
     }
 
@@ -161,13 +163,13 @@ impl DirconNlp {
     /// on its live variables.
     fn projected(&mut self, blocks: &[Option<DMatrix<f64>>]) -> Vec<Option<DMatrix<f64>>> {
         let sparsity = &self.sparsity;
-        let mut workspaces = std::mem::take(&mut self.dual_workspaces);
+        let mut workspaces = std::mem::take(&mut self.hessian_workspaces);
         let out = on_threads(&mut workspaces, blocks.len(), |_, b| {
             blocks[b]
                 .as_ref()
                 .map(|h| project_psd(h, &sparsity[b].hessian.live))
         });
-        self.dual_workspaces = workspaces;
+        self.hessian_workspaces = workspaces;
         out
     }
 

@@ -78,8 +78,8 @@ pub struct DirconNlp {
     pub curvature: Curvature,
     pub(super) evals: Vec<BlockEval>,
     cached_z: Option<Vec<f64>>,
-    /// One dual-number workspace per Hessian thread.
-    pub(super) dual_workspaces: Vec<HessianWorkspace>,
+    /// One evaluation workspace per Hessian thread.
+    pub(super) hessian_workspaces: Vec<HessianWorkspace>,
     /// Each block's true Jacobian entries.
     pub(super) sparsity: Vec<BlockSparsity>,
     /// The blocks' exact Hessians of the last `hessian_values` call.
@@ -95,19 +95,19 @@ fn hessian_threads() -> usize {
 impl DirconNlp {
     pub fn new(mut problem: Dircon) -> Self {
         let mut evals = problem.new_block_evals();
-        let mut dual_workspaces: Vec<HessianWorkspace> = (0..hessian_threads())
+        let mut hessian_workspaces: Vec<HessianWorkspace> = (0..hessian_threads())
             .map(|_| {
                 HessianWorkspace::new(&problem.model, &problem.point_frames)
                     .expect("the problem's frames were checked when it was built")
             })
             .collect();
-        let sparsity = detect(&mut problem, &mut evals, &mut dual_workspaces[0]);
+        let sparsity = detect(&mut problem, &mut evals, &mut hessian_workspaces[0]);
         Self {
             problem,
             curvature: Curvature::default(),
             evals,
             cached_z: None,
-            dual_workspaces,
+            hessian_workspaces,
             sparsity,
             last_hessians: None,
         }
