@@ -4,6 +4,7 @@
 use super::blocks::Block;
 use super::curvature::{Curvature, LastHessians};
 use super::hessian::HessianWorkspace;
+use super::point::PointEval;
 use super::problem::Dircon;
 use super::sparsity::{BlockSparsity, detect};
 use crate::sqp::Nlp;
@@ -36,19 +37,23 @@ impl BlockEval {
 }
 
 impl Dircon {
-    /// Evaluates block `b` at the global point `z` into `out`. A model
-    /// evaluation that fails (it cannot with checked sizes) yields NaN,
-    /// which the solver reports by name.
-    pub(crate) fn eval_block(&mut self, b: usize, z: &[f64], out: &mut BlockEval) {
+    /// Evaluates block `b` at the global point `z` into `out`, with the
+    /// evaluator `ev` (one per thread). A model evaluation that fails (it
+    /// cannot with checked sizes) yields NaN, which the solver reports by
+    /// name.
+    pub(crate) fn eval_block(
+        &self,
+        ev: &mut PointEval<f64>,
+        b: usize,
+        z: &[f64],
+        out: &mut BlockEval,
+    ) {
         let block = &self.blocks[b];
         for (l, &g) in block.vars.iter().enumerate() {
             out.z[l] = z[g];
         }
         block.map(&out.z, &mut out.y, &mut out.a);
-        if block
-            .rows_at(&mut self.ev, &out.y, &mut out.r, &mut out.jr)
-            .is_err()
-        {
+        if block.rows_at(ev, &out.y, &mut out.r, &mut out.jr).is_err() {
             out.r.fill(f64::NAN);
         }
         out.jr.mul_to(&out.a, &mut out.jz);
@@ -93,7 +98,7 @@ fn hessian_threads() -> usize {
 }
 
 impl DirconNlp {
-    pub fn new(mut problem: Dircon) -> Self {
+    pub fn new(problem: Dircon) -> Self {
         let mut evals = problem.new_block_evals();
         let mut hessian_workspaces: Vec<HessianWorkspace> = (0..hessian_threads())
             .map(|_| {
@@ -101,7 +106,7 @@ impl DirconNlp {
                     .expect("the problem's frames were checked when it was built")
             })
             .collect();
-        let sparsity = detect(&mut problem, &mut evals, &mut hessian_workspaces[0]);
+        let sparsity = detect(&problem, &mut evals, &mut hessian_workspaces[0]);
         Self {
             problem,
             curvature: Curvature::default(),
@@ -117,9 +122,25 @@ impl DirconNlp {
         if self.cached_z.as_deref() == Some(z) {
             return;
         }
+        // The blocks on the Hessian's threads, dealt in turn as there: the
+        // constraints and their Jacobian in 1.0-1.1 ms instead of 1.3-1.4
+        // on the gait.
+        let threads = self.hessian_workspaces.len().max(1);
+        let mut dealt: Vec<Vec<(usize, &mut BlockEval)>> =
+            (0..threads).map(|_| Vec::new()).collect();
         for (b, ev) in self.evals.iter_mut().enumerate() {
-            self.problem.eval_block(b, z, ev);
+            dealt[b % threads].push((b, ev));
         }
+        let problem = &self.problem;
+        std::thread::scope(|scope| {
+            for (ws, blocks) in self.hessian_workspaces.iter_mut().zip(dealt) {
+                scope.spawn(move || {
+                    for (b, out) in blocks {
+                        problem.eval_block(&mut ws.real, b, z, out);
+                    }
+                });
+            }
+        });
         self.cached_z = Some(z.to_vec());
         self.last_hessians = None;
     }

@@ -36,7 +36,6 @@ pub struct Dircon {
     pub point_frames: Vec<usize>,
     /// Velocity index of each actuated joint, in input order.
     pub actuated_v: Vec<usize>,
-    pub(crate) ev: PointEval<f64>,
 }
 
 fn check_bounds(what: &'static str, name: &str, lower: f64, upper: f64) -> Result<(), E> {
@@ -145,8 +144,10 @@ impl Dircon {
             check_bounds("extra variable", &e.name, e.lower, e.upper)?;
         }
         let layout = Layout::new(&spec, nv, slots);
+        // Every point evaluator of the problem is built from these frames
+        // (with an `expect`): one built here checks them.
+        PointEval::<f64>::new(model, &point_frames)?;
         let mut this = Self {
-            ev: PointEval::new(model, &point_frames)?,
             model: model.clone(),
             lower: vec![f64::NEG_INFINITY; layout.n],
             upper: vec![f64::INFINITY; layout.n],

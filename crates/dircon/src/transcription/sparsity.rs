@@ -51,16 +51,16 @@ fn generic_point(p: &Dircon) -> Vec<f64> {
         .collect()
 }
 
-/// Finds every block's sparsity (`ws`: a dual-number workspace).
+/// Finds every block's sparsity (`ws`: one thread's evaluators).
 pub(crate) fn detect(
-    p: &mut Dircon,
+    p: &Dircon,
     evals: &mut [BlockEval],
     ws: &mut HessianWorkspace,
 ) -> Vec<BlockSparsity> {
     let z = generic_point(p);
     let mut out = Vec::with_capacity(evals.len());
     for (b, ev) in evals.iter_mut().enumerate() {
-        p.eval_block(b, &z, ev);
+        p.eval_block(&mut ws.real, b, &z, ev);
         let (nr, nz) = (ev.jz.nrows(), ev.jz.ncols());
         let mut jacobian = Vec::new();
         for r in 0..nr {
