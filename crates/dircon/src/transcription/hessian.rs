@@ -18,9 +18,8 @@
 //! the gait a foot's height depends on the base pitch and that leg's three
 //! joints only, so the frame-bound blocks seed 4 inputs and the contact
 //! blocks 8 (the same four positions and velocities): seeds that fit one
-//! dual pass all take it. Which seeds, and
-//! which entries survive, is found once at a generic point
-//! (`sparsity.rs`).
+//! dual pass all take it. Which seeds, and which entries survive, is found
+//! once at a generic point (`sparsity.rs`).
 
 use super::nlp::BlockEval;
 use super::point::PointEval;
