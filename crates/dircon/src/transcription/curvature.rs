@@ -147,30 +147,24 @@ impl DirconNlp {
             row += ev.r.len();
         }
         let (problem, evals, sparsity) = (&self.problem, &self.evals, &self.sparsity);
-        let mut workspaces = std::mem::take(&mut self.hessian_workspaces);
-        let out = on_threads(&mut workspaces, evals.len(), |ws, b| {
+        on_threads(&mut self.hessian_workspaces, evals.len(), |ws, b| {
             let mu = &lambda[rows[b].clone()];
             if mu.iter().all(|m| *m == 0.0) {
                 return None;
             }
             Some(problem.block_hessian(ws, b, &evals[b], mu, &sparsity[b].hessian))
-        });
-        self.hessian_workspaces = workspaces;
-        out
+        })
     }
 
     /// Each block's Hessian projected onto the positive semidefinite cone
     /// on its live variables.
     fn projected(&mut self, blocks: &[Option<DMatrix<f64>>]) -> Vec<Option<DMatrix<f64>>> {
         let sparsity = &self.sparsity;
-        let mut workspaces = std::mem::take(&mut self.hessian_workspaces);
-        let out = on_threads(&mut workspaces, blocks.len(), |_, b| {
+        on_threads(&mut self.hessian_workspaces, blocks.len(), |_, b| {
             blocks[b]
                 .as_ref()
                 .map(|h| project_psd(h, &sparsity[b].hessian.live))
-        });
-        self.hessian_workspaces = workspaces;
-        out
+        })
     }
 
     /// The blocks' stored entries, in the structure's order.
