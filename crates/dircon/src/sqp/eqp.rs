@@ -31,6 +31,11 @@ const FEAS_TOL: f64 = 1e-9;
 /// Multiplier sign tolerance of the check.
 const SIGN_TOL: f64 = 1e-9;
 
+/// Active-set changes (counted from the last full factorisation) up to
+/// which a correction round updates the factor (`kkt/update.rs`) instead
+/// of factoring again.
+const MAX_UPDATE_CHANGES: usize = 16;
+
 /// A verified equality-QP step.
 pub(crate) struct EqpStep {
     pub d: Vec<f64>,
@@ -116,10 +121,20 @@ pub(crate) fn solve_eqp(
     let mut changes = 0;
     let mut delta = delta_start;
     kkt.reset_row_regularization();
+    // Whether the next solve needs a full factorisation (the first does,
+    // and any after the regularisation changed).
+    let mut refactor = true;
     for round in 0..=settings.max_active_set_changes {
         let sol = loop {
-            delta = factor_with_inertia(kkt, s, data, &active, reg, w, delta)
-                .ok_or(EqpFailure::Inertia)?;
+            let updated = !refactor
+                && kkt
+                    .update_active_set(&s.jac, &active, MAX_UPDATE_CHANGES)
+                    .is_some_and(|i| (i.positive, i.negative) == kkt.expected_inertia());
+            if !updated {
+                delta = factor_with_inertia(kkt, s, data, &active, reg, w, delta)
+                    .ok_or(EqpFailure::Inertia)?;
+            }
+            refactor = false;
             let (r, t) = targets(s, &active, data.z, data.c, data.con_lower, data.con_upper);
             let sol = kkt
                 .solve(data.grad, &r, &t, &s.jac, Some(data.lambda))
@@ -131,6 +146,7 @@ pub(crate) fn solve_eqp(
             if !kkt.tighten_row_regularization() {
                 return Err(EqpFailure::ActiveRows);
             }
+            refactor = true;
         };
         changes = correct_active_set(s, data, &sol, &lin, &mut active);
         if changes == 0 {

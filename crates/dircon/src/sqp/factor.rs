@@ -36,6 +36,17 @@ enum Kind {
     Ldlt,
 }
 
+/// Workspace for either factorisation and for solves with `columns`
+/// right-hand sides.
+fn scratch(symbolic: &SymbolicCholesky<usize>, columns: usize) -> StackReq {
+    StackReq::any_of(&[
+        symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Spec::<LltParams, f64>::default()),
+        symbolic
+            .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Spec::<LdltParams, f64>::default()),
+        symbolic.solve_in_place_scratch::<f64>(columns, Par::Seq),
+    ])
+}
+
 /// A symmetric sparse matrix pattern (upper triangle) with its symbolic
 /// factorisation and the buffers for numeric ones.
 pub(crate) struct SymmetricFactor {
@@ -45,6 +56,8 @@ pub(crate) struct SymmetricFactor {
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     work: MemBuffer,
+    /// Right-hand sides `work` has room for in one solve.
+    work_columns: usize,
     kind: Kind,
 }
 
@@ -64,13 +77,8 @@ impl SymmetricFactor {
             )
             .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?
         };
-        let par = Par::Seq;
-        let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_llt_scratch::<f64>(par, Spec::<LltParams, f64>::default()),
-            symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Spec::<LdltParams, f64>::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, par),
-        ]);
-        let work = MemBuffer::try_new(req).map_err(|_| "out of memory".to_string())?;
+        let work =
+            MemBuffer::try_new(scratch(&symbolic, 1)).map_err(|_| "out of memory".to_string())?;
         let l_values = vec![0.0; symbolic.len_val()];
         Ok(Self {
             n,
@@ -79,6 +87,7 @@ impl SymmetricFactor {
             symbolic,
             l_values,
             work,
+            work_columns: 1,
             kind: Kind::None,
         })
     }
@@ -176,8 +185,24 @@ impl SymmetricFactor {
 
     /// Solves with the last successful factorisation; `false` if there is none.
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> bool {
+        self.solve_columns_in_place(rhs, 1)
+    }
+
+    /// Solves for `columns` right-hand sides at once (`rhs` column-major,
+    /// `n x columns`): one pass over the factor for all of them.
+    pub fn solve_columns_in_place(&mut self, rhs: &mut [f64], columns: usize) -> bool {
         let n = self.n;
-        let mat = MatMut::from_column_major_slice_mut(rhs, n, 1);
+        if columns == 0 {
+            return self.kind != Kind::None;
+        }
+        if columns > self.work_columns {
+            let Ok(work) = MemBuffer::try_new(scratch(&self.symbolic, columns)) else {
+                return false;
+            };
+            self.work = work;
+            self.work_columns = columns;
+        }
+        let mat = MatMut::from_column_major_slice_mut(rhs, n, columns);
         let stack = MemStack::new(&mut self.work);
         match self.kind {
             Kind::None => return false,

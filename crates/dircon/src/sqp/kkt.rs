@@ -29,6 +29,8 @@
 //! Uses: the equality-QP shortcut (`eqp.rs`), the second-order correction
 //! and the least-squares multiplier estimate.
 
+mod update;
+
 use super::factor::{Inertia, SymmetricFactor};
 use super::pattern::{
     CscBuilder, CscPattern, HessianPattern, JacobianPattern, norm_inf, sym_upper_times,
@@ -82,6 +84,18 @@ pub(crate) struct KktSystem {
     /// Symmetric equilibration `S` of the factored matrix `S K S`.
     scale: Vec<f64>,
     row_max: Vec<f64>,
+    /// Diagonal slot of every coordinate (variables, then rows).
+    diag_slot: Vec<usize>,
+    /// The upper triangle by rows: for row `r`, the `(column, slot)` of its
+    /// entries right of the diagonal (a column of the symmetric matrix is
+    /// its stored column plus this row).
+    row_entries: Vec<Vec<(usize, usize)>>,
+    /// What the factor `F` holds: the active set, the factored diagonal
+    /// and the inertia of the last full factorisation.
+    base: Option<update::Base>,
+    /// The Schur-complement update in use over `F`, if the active set
+    /// changed since (see `update.rs`).
+    border: Option<update::Border>,
 }
 
 /// Solution of one KKT solve.
@@ -117,13 +131,23 @@ impl KktSystem {
             }
         }
         let factor = SymmetricFactor::new(&pattern)?;
+        let con_diag: Vec<usize> = con_handles.iter().map(|&h| slots[h]).collect();
+        let diag_slot = hess.diag_slot.iter().chain(&con_diag).copied().collect();
+        let mut row_entries = vec![Vec::new(); n + m];
+        for c in 0..pattern.ncols {
+            for p in pattern.colptr[c]..pattern.colptr[c + 1] {
+                if pattern.rowval[p] < c {
+                    row_entries[pattern.rowval[p]].push((c, p));
+                }
+            }
+        }
         Ok(Self {
             n,
             m,
             slot_rc,
             nnz_h,
             var_diag: hess.diag_slot.clone(),
-            con_diag: con_handles.iter().map(|&h| slots[h]).collect(),
+            con_diag,
             jac_slot: jac_handles.iter().map(|&h| slots[h]).collect(),
             values: vec![0.0; pattern.nnz()],
             exact: vec![0.0; pattern.nnz()],
@@ -137,6 +161,10 @@ impl KktSystem {
             delta_c: DELTA_C,
             scale: vec![1.0; n + m],
             row_max: vec![0.0; n + m],
+            diag_slot,
+            row_entries,
+            base: None,
+            border: None,
             hess_csc: hess.csc.clone(),
             pattern,
         })
@@ -158,9 +186,16 @@ impl KktSystem {
         pattern: &JacobianPattern,
         active: &ActiveSet,
     ) -> Option<Inertia> {
-        let (n, m) = (self.n, self.m);
         self.w_full.copy_from_slice(w);
         self.jac_full.copy_from_slice(jac);
+        self.assemble(pattern, active);
+        self.factor_assembled()
+    }
+
+    /// Fills `values` and `exact` from the last `W` and `J` for an active
+    /// set (no factorisation, no equilibration).
+    fn assemble(&mut self, pattern: &JacobianPattern, active: &ActiveSet) {
+        let (n, m) = (self.n, self.m);
         for j in 0..n {
             self.fixed[j] = active.vars[j] != Active::No;
         }
@@ -169,7 +204,7 @@ impl KktSystem {
         }
         // The Hessian's slots come first, in its own order (see `new`).
         let (hessian, rest) = self.values.split_at_mut(self.nnz_h);
-        for ((v, &(r, c)), &wp) in hessian.iter_mut().zip(&self.slot_rc).zip(w) {
+        for ((v, &(r, c)), &wp) in hessian.iter_mut().zip(&self.slot_rc).zip(&self.w_full) {
             *v = if self.fixed[r] || self.fixed[c] {
                 0.0
             } else {
@@ -184,7 +219,7 @@ impl KktSystem {
         }
         for (k, &slot) in self.jac_slot.iter().enumerate() {
             if self.active_row[pattern.rows[k]] && !self.fixed[pattern.cols[k]] {
-                self.values[slot] += jac[k];
+                self.values[slot] += self.jac_full[k];
             }
         }
         for i in 0..m {
@@ -192,13 +227,26 @@ impl KktSystem {
             self.values[slot] = if self.active_row[i] { 0.0 } else { -1.0 };
         }
         self.exact.copy_from_slice(&self.values);
+    }
+
+    /// Equilibrates, regularises and factors the assembled matrix; it
+    /// becomes the base of later updates.
+    fn factor_assembled(&mut self) -> Option<Inertia> {
+        self.border = None;
         self.equilibrate();
-        for i in 0..m {
+        for i in 0..self.m {
             if self.active_row[i] {
                 self.values[self.con_diag[i]] = -self.delta_c;
             }
         }
-        self.factor.ldlt(&self.values, 1e-14)
+        let inertia = self.factor.ldlt(&self.values, 1e-14);
+        self.base = inertia.map(|inertia| update::Base {
+            fixed: self.fixed.clone(),
+            active_row: self.active_row.clone(),
+            diag: self.diag_slot.iter().map(|&p| self.values[p]).collect(),
+            inertia,
+        });
+        inertia
     }
 
     /// Symmetric Ruiz equilibration of `values` in place: passes of `S <- S
@@ -232,10 +280,18 @@ impl KktSystem {
         }
     }
 
-    /// `x <- K^-1 x` with the factored `S K S`: `S (S K S)^-1 S x`.
+    /// `x <- K^-1 x` with the factored `S K S`: `S (S K S)^-1 S x`, through
+    /// the Schur-complement update if the active set changed since.
     fn solve_factored(&mut self, x: &mut [f64]) -> bool {
+        if self.base.is_none() {
+            return false;
+        }
         x.iter_mut().zip(&self.scale).for_each(|(v, s)| *v *= s);
-        if !self.factor.solve_in_place(x) {
+        let solved = match &self.border {
+            None => self.factor.solve_in_place(x),
+            Some(border) => border.solve(&mut self.factor, x),
+        };
+        if !solved {
             return false;
         }
         x.iter_mut().zip(&self.scale).for_each(|(v, s)| *v *= s);
