@@ -13,7 +13,8 @@ use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
-    SymmetricOrdering, factorize_symbolic_cholesky, supernodal::SupernodalLdltRef,
+    SymmetricOrdering, factorize_symbolic_cholesky,
+    supernodal::{SupernodalLdltRef, SymbolicSupernodalCholesky},
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
@@ -58,6 +59,8 @@ pub(crate) struct SymmetricFactor {
     work: MemBuffer,
     /// Right-hand sides `work` has room for in one solve.
     work_columns: usize,
+    /// The permuted right-hand side of [`supernodal_ldlt_solve`].
+    permuted: Vec<f64>,
     kind: Kind,
 }
 
@@ -88,6 +91,7 @@ impl SymmetricFactor {
             l_values,
             work,
             work_columns: 1,
+            permuted: vec![0.0; n],
             kind: Kind::None,
         })
     }
@@ -185,7 +189,14 @@ impl SymmetricFactor {
 
     /// Solves with the last successful factorisation; `false` if there is none.
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> bool {
-        self.solve_columns_in_place(rhs, 1)
+        match (self.kind, self.symbolic.raw()) {
+            (Kind::Ldlt, SymbolicCholeskyRaw::Supernodal(s)) => {
+                let perm = self.symbolic.perm().map(|p| p.arrays());
+                supernodal_ldlt_solve(s, &self.l_values, perm, rhs, &mut self.permuted);
+                true
+            }
+            _ => self.solve_columns_in_place(rhs, 1),
+        }
     }
 
     /// Solves for `columns` right-hand sides at once (`rhs` column-major,
@@ -223,6 +234,78 @@ impl SymmetricFactor {
     }
 }
 
+/// `x <- A^-1 x` for one right-hand side with a supernodal `L D L^T`
+/// (`P A P' = L D L^T`, `perm` = `P`'s forward and inverse arrays).
+///
+/// Why not faer's own solve: most of the KKT matrix's 1,393 supernodes
+/// are a single column (1,217 of them on the gait), and faer's solve calls
+/// its dense triangular-solve and product kernels once per supernode and
+/// pass; that dispatch, not the arithmetic, was most of its 0.66 ms per
+/// solve (measured). Plain loops over the same storage (each supernode a
+/// column-major block: the unit lower triangle with `D` on its diagonal
+/// on top, the rows of its pattern below) do the same arithmetic.
+fn supernodal_ldlt_solve(
+    s: &SymbolicSupernodalCholesky<usize>,
+    l: &[f64],
+    perm: Option<(&[usize], &[usize])>,
+    x: &mut [f64],
+    y: &mut [f64],
+) {
+    match perm {
+        Some((fwd, _)) => y.iter_mut().zip(fwd).for_each(|(yi, &f)| *yi = x[f]),
+        None => y.copy_from_slice(x),
+    }
+    let (begin, end) = (s.supernode_begin(), s.supernode_end());
+    let (row_ptr, val_ptr, rows) = (s.col_ptr_for_row_idx(), s.col_ptr_for_val(), s.row_idx());
+    let block = |k: usize| {
+        let pattern = &rows[row_ptr[k]..row_ptr[k + 1]];
+        let width = end[k] - begin[k];
+        (begin[k], width, pattern, &l[val_ptr[k]..val_ptr[k + 1]])
+    };
+    // L z = y, then D.
+    for k in 0..s.n_supernodes() {
+        let (start, width, pattern, values) = block(k);
+        let height = width + pattern.len();
+        for j in 0..width {
+            let col = &values[j * height..(j + 1) * height];
+            let yj = y[start + j];
+            for i in j + 1..width {
+                y[start + i] -= col[i] * yj;
+            }
+            for (&r, &v) in pattern.iter().zip(&col[width..]) {
+                y[r] -= v * yj;
+            }
+        }
+    }
+    for k in 0..s.n_supernodes() {
+        let (start, width, pattern, values) = block(k);
+        let height = width + pattern.len();
+        for j in 0..width {
+            y[start + j] /= values[j * height + j];
+        }
+    }
+    // L' x = z.
+    for k in (0..s.n_supernodes()).rev() {
+        let (start, width, pattern, values) = block(k);
+        let height = width + pattern.len();
+        for j in (0..width).rev() {
+            let col = &values[j * height..(j + 1) * height];
+            let mut acc = y[start + j];
+            for (&r, &v) in pattern.iter().zip(&col[width..]) {
+                acc -= v * y[r];
+            }
+            for i in j + 1..width {
+                acc -= col[i] * y[start + i];
+            }
+            y[start + j] = acc;
+        }
+    }
+    match perm {
+        Some((_, inv)) => x.iter_mut().zip(inv).for_each(|(xi, &v)| *xi = y[v]),
+        None => x.copy_from_slice(y),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -252,5 +335,62 @@ mod tests {
         }
         let pd = [2.0, 1.0, 3.0, 1.0, 4.0];
         assert!(f.llt(&pd));
+    }
+
+    /// The hand-written supernodal solve gives faer's solution, on an
+    /// indefinite matrix with wide and single-column supernodes.
+    #[test]
+    fn the_supernodal_solve_agrees_with_faer() {
+        let n: usize = 300;
+        let mut entries = Vec::new();
+        for c in 0..n {
+            entries.push((c, c));
+            // A band in the first half (wide supernodes), a few long-range
+            // couplings in the second (narrow ones).
+            if c < n / 2 {
+                (c.saturating_sub(80)..c).for_each(|r| entries.push((r, c)));
+            } else if c % 3 == 0 {
+                entries.push((c / 3, c));
+            }
+        }
+        let p = pattern(&entries, n);
+        let mut f = SymmetricFactor::new(&p).unwrap();
+        let SymbolicCholeskyRaw::Supernodal(s) = f.symbolic.raw() else {
+            panic!("faer chose the simplicial factorisation: the test needs the supernodal one");
+        };
+        let widths: Vec<usize> = (0..s.n_supernodes())
+            .map(|k| s.supernode_end()[k] - s.supernode_begin()[k])
+            .collect();
+        assert!(
+            widths.contains(&1) && widths.iter().any(|&w| w > 4),
+            "{widths:?}"
+        );
+        let mut values = vec![0.0; p.nnz()];
+        for c in 0..n {
+            for slot in p.colptr[c]..p.colptr[c + 1] {
+                let r = p.rowval[slot];
+                values[slot] = if r == c {
+                    if c % 4 == 1 { -30.0 } else { 30.0 }
+                } else {
+                    ((r * 7 + c * 13) % 11) as f64 / 11.0 - 0.5
+                };
+            }
+        }
+        let inertia = f.ldlt(&values, 1e-14).unwrap();
+        assert!(inertia.negative > 0 && inertia.positive > 0);
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut ours = b.clone();
+        assert!(f.solve_in_place(&mut ours));
+        let mut faers = b.clone();
+        assert!(f.solve_columns_in_place(&mut faers, 1));
+        for (a, c) in ours.iter().zip(&faers) {
+            assert!((a - c).abs() <= 1e-12 * (1.0 + c.abs()), "{a} against {c}");
+        }
+        // And it solves the system: A x = b.
+        let mut ax = vec![0.0; n];
+        crate::sqp::pattern::sym_upper_times(&p, &values, &ours, &mut ax);
+        for (r, bi) in ax.iter().zip(&b) {
+            assert!((r - bi).abs() <= 1e-10, "{r} against {bi}");
+        }
     }
 }
