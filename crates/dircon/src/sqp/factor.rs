@@ -11,6 +11,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
     SymmetricOrdering, factorize_symbolic_cholesky,
@@ -19,7 +20,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
-use super::pattern::CscPattern;
+use super::pattern::{CscBuilder, CscPattern};
 
 /// Numbers of positive, negative and zero pivots of an LDL^T factorisation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -50,43 +51,109 @@ fn scratch(symbolic: &SymbolicCholesky<usize>, columns: usize) -> StackReq {
 
 /// A symmetric sparse matrix pattern (upper triangle) with its symbolic
 /// factorisation and the buffers for numeric ones.
+///
+/// The matrix is handed to faer already in the factor's order, as the
+/// lower triangle it factors: given the caller's upper triangle with a
+/// fill-reducing permutation, faer permutes and transposes the whole
+/// matrix at every numeric factorisation (about 0.4 ms of each 4.4 ms
+/// LDL^T of the gait's KKT matrix, perf); here that is a gather through a
+/// slot map computed once.
 pub(crate) struct SymmetricFactor {
     n: usize,
+    /// The permuted matrix's pattern (CSC), the triangle `side`.
     colptr: Vec<usize>,
     rowval: Vec<usize>,
+    side: Side,
+    /// Slot in the permuted triangle of each of the caller's slots.
+    slot_map: Vec<usize>,
+    /// The values in the permuted triangle's order.
+    permuted_values: Vec<f64>,
+    /// The order: the factor's coordinate `i` is the caller's `fwd[i]`, the
+    /// caller's `j` is the factor's `inv[j]`.
+    fwd: Vec<usize>,
+    inv: Vec<usize>,
+    /// Symbolic factorisation of the permuted matrix (no further ordering).
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     work: MemBuffer,
     /// Right-hand sides `work` has room for in one solve.
     work_columns: usize,
-    /// The permuted right-hand side of [`supernodal_ldlt_solve`].
+    /// The permuted right-hand sides of a solve, row-major.
     permuted: Vec<f64>,
     kind: Kind,
 }
 
 impl SymmetricFactor {
-    /// Symbolic analysis of `pattern` (upper triangle, rows sorted).
+    /// Symbolic analysis of `pattern` (upper triangle, rows sorted): AMD
+    /// order, then the permuted lower triangle and its symbolic factor.
     pub fn new(pattern: &CscPattern) -> Result<Self, String> {
         let n = pattern.ncols;
-        let colptr = pattern.colptr.clone();
-        let rowval = pattern.rowval.clone();
-        let symbolic = {
-            let sym = SymbolicSparseColMatRef::new_checked(n, n, &colptr, None, &rowval);
-            factorize_symbolic_cholesky(
-                sym,
-                Side::Upper,
-                SymmetricOrdering::Amd,
-                CholeskySymbolicParams::default(),
-            )
-            .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?
+        let failed = |e| format!("symbolic Cholesky failed: {e:?}");
+        let ordered = factorize_symbolic_cholesky(
+            SymbolicSparseColMatRef::new_checked(n, n, &pattern.colptr, None, &pattern.rowval),
+            Side::Upper,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        )
+        .map_err(failed)?;
+        let (fwd, inv): (Vec<usize>, Vec<usize>) = match ordered.perm() {
+            Some(perm) => {
+                let (fwd, inv) = perm.arrays();
+                (fwd.to_vec(), inv.to_vec())
+            }
+            None => ((0..n).collect(), (0..n).collect()),
+        };
+        // The permuted matrix's upper triangle for the symbolic analysis
+        // (faer reads an unpermuted matrix as upper), then the triangle
+        // the numeric factorisation reads without copying: the lower for
+        // the supernodal factor, the upper for the simplicial one. The
+        // same kind of factor as faer chose for the AMD order.
+        let supernodal = matches!(ordered.raw(), SymbolicCholeskyRaw::Supernodal(_));
+        let permuted = |lower: bool| {
+            let mut b = CscBuilder::default();
+            let mut handles = Vec::with_capacity(pattern.nnz());
+            for c in 0..n {
+                for &r in &pattern.rowval[pattern.colptr[c]..pattern.colptr[c + 1]] {
+                    let (i, j) = (inv[r].min(inv[c]), inv[r].max(inv[c]));
+                    handles.push(if lower { b.push(j, i) } else { b.push(i, j) });
+                }
+            }
+            let (pattern, slots) = b.build(n, n);
+            let map: Vec<usize> = handles.iter().map(|&h| slots[h]).collect();
+            (pattern, map)
+        };
+        let (upper, upper_map) = permuted(false);
+        let symbolic = factorize_symbolic_cholesky(
+            SymbolicSparseColMatRef::new_checked(n, n, &upper.colptr, None, &upper.rowval),
+            Side::Upper,
+            SymmetricOrdering::Identity,
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: if supernodal {
+                    SupernodalThreshold::FORCE_SUPERNODAL
+                } else {
+                    SupernodalThreshold::FORCE_SIMPLICIAL
+                },
+                ..Default::default()
+            },
+        )
+        .map_err(failed)?;
+        let (side, (numeric, slot_map)) = if supernodal {
+            (Side::Lower, permuted(true))
+        } else {
+            (Side::Upper, (upper, upper_map))
         };
         let work =
             MemBuffer::try_new(scratch(&symbolic, 1)).map_err(|_| "out of memory".to_string())?;
         let l_values = vec![0.0; symbolic.len_val()];
         Ok(Self {
             n,
-            colptr,
-            rowval,
+            permuted_values: vec![0.0; numeric.nnz()],
+            colptr: numeric.colptr,
+            rowval: numeric.rowval,
+            side,
+            slot_map,
+            fwd,
+            inv,
             symbolic,
             l_values,
             work,
@@ -101,18 +168,27 @@ impl SymmetricFactor {
         self.l_values.len()
     }
 
+    /// Gathers the caller's values (on its upper-triangle pattern) into the
+    /// permuted lower triangle.
+    fn gather(&mut self, values: &[f64]) {
+        for (&slot, &v) in self.slot_map.iter().zip(values) {
+            self.permuted_values[slot] = v;
+        }
+    }
+
     /// Cholesky factorisation; `false` if the matrix is not (numerically)
     /// positive definite.
     pub fn llt(&mut self, values: &[f64]) -> bool {
+        self.gather(values);
         let sym =
             SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.colptr, None, &self.rowval);
-        let a = SparseColMatRef::new(sym, values);
+        let a = SparseColMatRef::new(sym, &self.permuted_values);
         let ok = self
             .symbolic
             .factorize_numeric_llt(
                 &mut self.l_values,
                 a,
-                Side::Upper,
+                self.side,
                 LltRegularization {
                     dynamic_regularization_delta: 0.0,
                     dynamic_regularization_epsilon: 0.0,
@@ -130,15 +206,16 @@ impl SymmetricFactor {
     /// `tiny` in magnitude keep their sign and are set to `tiny`.  Returns the
     /// inertia, or `None` on an exactly zero pivot.
     pub fn ldlt(&mut self, values: &[f64], tiny: f64) -> Option<Inertia> {
+        self.gather(values);
         let sym =
             SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.colptr, None, &self.rowval);
-        let a = SparseColMatRef::new(sym, values);
+        let a = SparseColMatRef::new(sym, &self.permuted_values);
         let ok = self
             .symbolic
             .factorize_numeric_ldlt(
                 &mut self.l_values,
                 a,
-                Side::Upper,
+                self.side,
                 LdltRegularization {
                     dynamic_regularization_signs: None,
                     dynamic_regularization_delta: tiny,
@@ -190,9 +267,14 @@ impl SymmetricFactor {
     /// Solves with the last successful factorisation; `false` if there is none.
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> bool {
         match (self.kind, self.symbolic.raw()) {
+            (Kind::None, _) => false,
             (Kind::Ldlt, SymbolicCholeskyRaw::Supernodal(s)) => {
-                let perm = self.symbolic.perm().map(|p| p.arrays());
-                supernodal_ldlt_solve(s, &self.l_values, perm, rhs, &mut self.permuted);
+                let y = &mut self.permuted[..self.n];
+                y.iter_mut()
+                    .zip(&self.fwd)
+                    .for_each(|(yi, &f)| *yi = rhs[f]);
+                supernodal_ldlt_solve(s, &self.l_values, y);
+                rhs.iter_mut().zip(&self.inv).for_each(|(x, &i)| *x = y[i]);
                 true
             }
             _ => self.solve_columns_in_place(rhs, 1),
@@ -200,11 +282,12 @@ impl SymmetricFactor {
     }
 
     /// Solves for `columns` right-hand sides at once (`rhs` column-major,
-    /// `n x columns`): one pass over the factor for all of them.
+    /// `n x columns`) with faer's solve: one pass over the factor for all
+    /// of them.
     pub fn solve_columns_in_place(&mut self, rhs: &mut [f64], columns: usize) -> bool {
         let n = self.n;
-        if columns == 0 {
-            return self.kind != Kind::None;
+        if self.kind == Kind::None {
+            return false;
         }
         if columns > self.work_columns {
             let Ok(work) = MemBuffer::try_new(scratch(&self.symbolic, columns)) else {
@@ -213,7 +296,14 @@ impl SymmetricFactor {
             self.work = work;
             self.work_columns = columns;
         }
-        let mat = MatMut::from_column_major_slice_mut(rhs, n, columns);
+        // Into the factor's order and back.
+        self.permuted.resize(n * columns, 0.0);
+        for (col, y) in rhs.chunks(n).zip(self.permuted.chunks_mut(n)) {
+            y.iter_mut()
+                .zip(&self.fwd)
+                .for_each(|(yi, &f)| *yi = col[f]);
+        }
+        let mat = MatMut::from_column_major_slice_mut(&mut self.permuted, n, columns);
         let stack = MemStack::new(&mut self.work);
         match self.kind {
             Kind::None => return false,
@@ -230,37 +320,34 @@ impl SymmetricFactor {
                 stack,
             ),
         }
+        for (col, y) in rhs.chunks_mut(n).zip(self.permuted.chunks(n)) {
+            col.iter_mut().zip(&self.inv).for_each(|(x, &i)| *x = y[i]);
+        }
         true
     }
 }
 
-/// `x <- A^-1 x` for one right-hand side with a supernodal `L D L^T`
-/// (`P A P' = L D L^T`, `perm` = `P`'s forward and inverse arrays).
+/// `y <- (L D L^T)^-1 y` for one right-hand side, in the factor's order.
 ///
 /// Why not faer's own solve: most of the KKT matrix's 1,393 supernodes
 /// are a single column (1,217 of them on the gait), and faer's solve calls
 /// its dense triangular-solve and product kernels once per supernode and
 /// pass; that dispatch, not the arithmetic, was most of its 0.66 ms per
-/// solve (measured). Plain loops over the same storage (each supernode a
-/// column-major block: the unit lower triangle with `D` on its diagonal
-/// on top, the rows of its pattern below) do the same arithmetic.
-fn supernodal_ldlt_solve(
-    s: &SymbolicSupernodalCholesky<usize>,
-    l: &[f64],
-    perm: Option<(&[usize], &[usize])>,
-    x: &mut [f64],
-    y: &mut [f64],
-) {
-    match perm {
-        Some((fwd, _)) => y.iter_mut().zip(fwd).for_each(|(yi, &f)| *yi = x[f]),
-        None => y.copy_from_slice(x),
-    }
+/// solve (measured; 0.33 ms with these loops). Plain loops over the same
+/// storage (each supernode a column-major block: the unit lower triangle
+/// with `D` on its diagonal on top, the rows of its pattern below) do the
+/// same arithmetic, each column's value held in a register.
+fn supernodal_ldlt_solve(s: &SymbolicSupernodalCholesky<usize>, l: &[f64], y: &mut [f64]) {
     let (begin, end) = (s.supernode_begin(), s.supernode_end());
     let (row_ptr, val_ptr, rows) = (s.col_ptr_for_row_idx(), s.col_ptr_for_val(), s.row_idx());
     let block = |k: usize| {
         let pattern = &rows[row_ptr[k]..row_ptr[k + 1]];
-        let width = end[k] - begin[k];
-        (begin[k], width, pattern, &l[val_ptr[k]..val_ptr[k + 1]])
+        (
+            begin[k],
+            end[k] - begin[k],
+            pattern,
+            &l[val_ptr[k]..val_ptr[k + 1]],
+        )
     };
     // L z = y, then D.
     for k in 0..s.n_supernodes() {
@@ -276,10 +363,6 @@ fn supernodal_ldlt_solve(
                 y[r] -= v * yj;
             }
         }
-    }
-    for k in 0..s.n_supernodes() {
-        let (start, width, pattern, values) = block(k);
-        let height = width + pattern.len();
         for j in 0..width {
             y[start + j] /= values[j * height + j];
         }
@@ -299,10 +382,6 @@ fn supernodal_ldlt_solve(
             }
             y[start + j] = acc;
         }
-    }
-    match perm {
-        Some((_, inv)) => x.iter_mut().zip(inv).for_each(|(xi, &v)| *xi = y[v]),
-        None => x.copy_from_slice(y),
     }
 }
 
@@ -381,10 +460,33 @@ mod tests {
         let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
         let mut ours = b.clone();
         assert!(f.solve_in_place(&mut ours));
-        let mut faers = b.clone();
-        assert!(f.solve_columns_in_place(&mut faers, 1));
-        for (a, c) in ours.iter().zip(&faers) {
+        // faer's solve of the same factor, in the factor's order.
+        let mut faers: Vec<f64> = f.fwd.iter().map(|&i| b[i]).collect();
+        LdltRef::new(&f.symbolic, &f.l_values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut faers, n, 1),
+            Par::Seq,
+            MemStack::new(&mut f.work),
+        );
+        for (j, a) in ours.iter().enumerate() {
+            let c = faers[f.inv[j]];
             assert!((a - c).abs() <= 1e-12 * (1.0 + c.abs()), "{a} against {c}");
+        }
+        // Three right-hand sides at once: the three solves.
+        let mut three: Vec<f64> = (0..3 * n).map(|i| (i as f64 * 0.11).cos()).collect();
+        let singles: Vec<Vec<f64>> = three
+            .chunks(n)
+            .map(|col| {
+                let mut x = col.to_vec();
+                assert!(f.solve_in_place(&mut x));
+                x
+            })
+            .collect();
+        assert!(f.solve_columns_in_place(&mut three, 3));
+        for (col, single) in three.chunks(n).zip(&singles) {
+            for (a, c) in col.iter().zip(single) {
+                assert!((a - c).abs() <= 1e-12 * (1.0 + c.abs()), "{a} against {c}");
+            }
         }
         // And it solves the system: A x = b.
         let mut ax = vec![0.0; n];
