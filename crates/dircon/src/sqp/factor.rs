@@ -11,7 +11,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltParams, LdltRegularization};
 use faer::linalg::cholesky::llt::factor::{LltParams, LltRegularization};
-use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::amd;
 use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
     SymmetricOrdering, factorize_symbolic_cholesky,
@@ -88,27 +88,26 @@ impl SymmetricFactor {
     /// order, then the permuted lower triangle and its symbolic factor.
     pub fn new(pattern: &CscPattern) -> Result<Self, String> {
         let n = pattern.ncols;
-        let failed = |e| format!("symbolic Cholesky failed: {e:?}");
-        let ordered = factorize_symbolic_cholesky(
-            SymbolicSparseColMatRef::new_checked(n, n, &pattern.colptr, None, &pattern.rowval),
-            Side::Upper,
-            SymmetricOrdering::Amd,
-            CholeskySymbolicParams::default(),
-        )
-        .map_err(failed)?;
-        let (fwd, inv): (Vec<usize>, Vec<usize>) = match ordered.perm() {
-            Some(perm) => {
-                let (fwd, inv) = perm.arrays();
-                (fwd.to_vec(), inv.to_vec())
-            }
-            None => ((0..n).collect(), (0..n).collect()),
-        };
+        let mut fwd = vec![0usize; n];
+        let mut inv = vec![0usize; n];
+        {
+            let upper =
+                SymbolicSparseColMatRef::new_checked(n, n, &pattern.colptr, None, &pattern.rowval);
+            let mut stack = MemBuffer::try_new(amd::order_scratch::<usize>(n, pattern.nnz()))
+                .map_err(|_| "out of memory".to_string())?;
+            amd::order(
+                &mut fwd,
+                &mut inv,
+                upper,
+                amd::Control::default(),
+                MemStack::new(&mut stack),
+            )
+            .map_err(|e| format!("AMD ordering failed: {e:?}"))?;
+        }
         // The permuted matrix's upper triangle for the symbolic analysis
-        // (faer reads an unpermuted matrix as upper), then the triangle
-        // the numeric factorisation reads without copying: the lower for
-        // the supernodal factor, the upper for the simplicial one. The
-        // same kind of factor as faer chose for the AMD order.
-        let supernodal = matches!(ordered.raw(), SymbolicCholeskyRaw::Supernodal(_));
+        // (faer reads a matrix it does not permute as upper), then the
+        // triangle the numeric factorisation reads without copying: the
+        // lower for a supernodal factor, the upper for a simplicial one.
         let permuted = |lower: bool| {
             let mut b = CscBuilder::default();
             let mut handles = Vec::with_capacity(pattern.nnz());
@@ -127,16 +126,10 @@ impl SymmetricFactor {
             SymbolicSparseColMatRef::new_checked(n, n, &upper.colptr, None, &upper.rowval),
             Side::Upper,
             SymmetricOrdering::Identity,
-            CholeskySymbolicParams {
-                supernodal_flop_ratio_threshold: if supernodal {
-                    SupernodalThreshold::FORCE_SUPERNODAL
-                } else {
-                    SupernodalThreshold::FORCE_SIMPLICIAL
-                },
-                ..Default::default()
-            },
+            CholeskySymbolicParams::default(),
         )
-        .map_err(failed)?;
+        .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
+        let supernodal = matches!(symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_));
         let (side, (numeric, slot_map)) = if supernodal {
             (Side::Lower, permuted(true))
         } else {
@@ -420,14 +413,14 @@ mod tests {
     /// indefinite matrix with wide and single-column supernodes.
     #[test]
     fn the_supernodal_solve_agrees_with_faer() {
-        let n: usize = 300;
+        let n: usize = 400;
         let mut entries = Vec::new();
         for c in 0..n {
             entries.push((c, c));
-            // A band in the first half (wide supernodes), a few long-range
-            // couplings in the second (narrow ones).
-            if c < n / 2 {
-                (c.saturating_sub(80)..c).for_each(|r| entries.push((r, c)));
+            // A wide band in the first three quarters (wide supernodes), a
+            // few long-range couplings in the last (narrow ones).
+            if c < 3 * n / 4 {
+                (c.saturating_sub(150)..c).for_each(|r| entries.push((r, c)));
             } else if c % 3 == 0 {
                 entries.push((c / 3, c));
             }
