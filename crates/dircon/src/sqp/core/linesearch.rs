@@ -42,6 +42,7 @@ impl Run<'_> {
         eval: &mut Evaluator<'_, P>,
         log: &mut L,
     ) -> Result<Result<IterationRecord, SqpStatus>, SqpError> {
+        self.current_hessian(eval)?;
         let filter_mode = self.settings().globalization == Globalization::Filter;
         // Only a violation that matters (above the filter's switching
         // threshold) counts as stagnating.
@@ -516,7 +517,7 @@ impl Run<'_> {
         self.it.violation = acc.trial.violation;
         ScaledProblem::gradient(eval, &self.it.z, &mut self.it.grad)?;
         ScaledProblem::jacobian(eval, &self.it.z, &mut self.it.jac)?;
-        self.refresh_hessian(eval, Some((&z_old, &grad_l_old)))?;
+        self.refresh_hessian(Some((&z_old, &grad_l_old)));
         let moved: Vec<f64> = self.it.z.iter().zip(&z_old).map(|(a, b)| a - b).collect();
         self.guess = Some(step.active);
         Ok(IterationRecord {

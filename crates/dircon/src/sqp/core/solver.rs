@@ -336,6 +336,8 @@ pub(crate) struct Run<'s> {
     /// Whether `hess_csc` holds the caller's convex stand-in (see
     /// [`Run::use_convex_hessian`]) rather than the Hessian.
     pub hess_convex: bool,
+    /// Whether `hess_csc` (exact mode) is still that of an earlier iterate.
+    pub hessian_stale: bool,
     /// In the restoration phase: the violation when it began.
     pub restoration: Option<f64>,
     /// Smallest violation seen, and the iteration it was seen.
@@ -372,6 +374,7 @@ impl<'s> Run<'s> {
             residuals: KktResiduals::default(),
             eqp_delta: 0.0,
             hess_convex: false,
+            hessian_stale: true,
             restoration: None,
             best_violation: f64::INFINITY,
             last_violation_progress: 0,
@@ -444,21 +447,21 @@ impl<'s> Run<'s> {
             }
             None => {}
         }
-        self.refresh_hessian(eval, None)?;
+        self.refresh_hessian(None);
         Ok(())
     }
 
-    /// Evaluates (exact) or updates (BFGS) the model Hessian at the
-    /// current iterate; `previous` is the point and gradient of the
-    /// Lagrangian before the step, for BFGS.
-    pub fn refresh_hessian<P: Nlp>(
-        &mut self,
-        eval: &mut Evaluator<'_, P>,
-        previous: Option<(&[f64], &[f64])>,
-    ) -> Result<(), SqpError> {
+    /// Updates (BFGS) the model Hessian at the current iterate, or marks
+    /// the exact one for evaluation when a step needs it (see
+    /// [`Run::current_hessian`]); `previous` is the point and gradient of
+    /// the Lagrangian before the step, for BFGS.
+    pub fn refresh_hessian(&mut self, previous: Option<(&[f64], &[f64])>) {
+        self.hess_convex = false;
         if self.hessian.is_exact() {
-            self.hessian.evaluate(eval, &self.it.z, &self.it.lambda)?;
-        } else if let Some((z_old, grad_l_old)) = previous {
+            self.hessian_stale = true;
+            return;
+        }
+        if let Some((z_old, grad_l_old)) = previous {
             let mut grad_l = self.it.grad.clone();
             self.s
                 .jac
@@ -469,7 +472,20 @@ impl<'s> Run<'s> {
         }
         self.hessian
             .csc_values(&self.solver.hess_pattern, &mut self.hess_csc);
-        self.hess_convex = false;
+    }
+
+    /// Evaluates the exact Hessian at the current iterate if it has not
+    /// been yet: only once a step is to be computed there, so that the
+    /// iterate that converges costs no Hessian (one of the default gait's
+    /// twelve, about 10 ms).
+    pub fn current_hessian<P: Nlp>(&mut self, eval: &mut Evaluator<'_, P>) -> Result<(), SqpError> {
+        if self.hessian_stale {
+            self.hessian.evaluate(eval, &self.it.z, &self.it.lambda)?;
+            self.hessian
+                .csc_values(&self.solver.hess_pattern, &mut self.hess_csc);
+            self.hess_convex = false;
+            self.hessian_stale = false;
+        }
         Ok(())
     }
 
