@@ -217,14 +217,23 @@ impl JacobianPattern {
 pub(crate) fn sym_upper_times(csc: &CscPattern, values: &[f64], d: &[f64], out: &mut [f64]) {
     out.fill(0.0);
     for j in 0..csc.ncols {
-        for p in csc.colptr[j]..csc.colptr[j + 1] {
-            let i = csc.rowval[p];
-            let v = values[p];
-            out[i] += v * d[j];
-            if i != j {
-                out[j] += v * d[i];
-            }
+        let range = csc.colptr[j]..csc.colptr[j + 1];
+        let (rows, vals) = (&csc.rowval[range.clone()], &values[range]);
+        // Rows are sorted: the diagonal, if stored, is the column's last.
+        let strict = match rows.last() {
+            Some(&last) if last == j => rows.len() - 1,
+            _ => rows.len(),
+        };
+        // Column j's own sum in a register (the reflected upper part).
+        let (dj, mut own) = (d[j], 0.0);
+        for (&i, &v) in rows[..strict].iter().zip(&vals[..strict]) {
+            out[i] += v * dj;
+            own += v * d[i];
         }
+        if strict < rows.len() {
+            own += vals[strict] * dj;
+        }
+        out[j] += own;
     }
 }
 
@@ -268,6 +277,36 @@ mod tests {
         let mut out = vec![0.0; 3];
         sym_upper_times(&h.csc, &vals, &[1.0, 1.0, 1.0], &mut out);
         assert_eq!(out, vec![3.0, 5.0, 3.0]);
+    }
+
+    #[test]
+    fn the_symmetric_product_matches_the_dense_one() {
+        // Upper triangle of a 4x4 symmetric matrix, one diagonal entry absent.
+        let mut b = CscBuilder::default();
+        let entries = [(0, 0), (0, 1), (1, 1), (0, 2), (2, 3), (3, 3), (1, 3)];
+        for &(r, c) in &entries {
+            b.push(r, c);
+        }
+        let (csc, slots) = b.build(4, 4);
+        let mut values = vec![0.0; csc.nnz()];
+        let mut dense = [[0.0f64; 4]; 4];
+        for (k, &(r, c)) in entries.iter().enumerate() {
+            let v = 1.0 + k as f64 * 0.5;
+            values[slots[k]] = v;
+            dense[r][c] = v;
+            dense[c][r] = v;
+        }
+        let d = [0.3, -1.2, 2.0, 0.7];
+        let mut out = [0.0; 4];
+        sym_upper_times(&csc, &values, &d, &mut out);
+        for i in 0..4 {
+            let expected: f64 = (0..4).map(|j| dense[i][j] * d[j]).sum();
+            assert!(
+                (out[i] - expected).abs() < 1e-14,
+                "{i}: {} against {expected}",
+                out[i]
+            );
+        }
     }
 
     #[test]
