@@ -20,7 +20,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side, Spec};
 
-use super::pattern::{CscBuilder, CscPattern};
+use super::pattern::CscPattern;
 
 /// Numbers of positive, negative and zero pivots of an LDL^T factorisation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -104,24 +104,43 @@ impl SymmetricFactor {
             )
             .map_err(|e| format!("AMD ordering failed: {e:?}"))?;
         }
-        // The permuted matrix's upper triangle for the symbolic analysis
-        // (faer reads a matrix it does not permute as upper), then the
-        // triangle the numeric factorisation reads without copying: the
-        // lower for a supernodal factor, the upper for a simplicial one.
-        let permuted = |lower: bool| {
-            let mut b = CscBuilder::default();
-            let mut handles = Vec::with_capacity(pattern.nnz());
-            for c in 0..n {
-                for &r in &pattern.rowval[pattern.colptr[c]..pattern.colptr[c + 1]] {
-                    let (i, j) = (inv[r].min(inv[c]), inv[r].max(inv[c]));
-                    handles.push(if lower { b.push(j, i) } else { b.push(i, j) });
-                }
-            }
-            let (pattern, slots) = b.build(n, n);
-            let map: Vec<usize> = handles.iter().map(|&h| slots[h]).collect();
-            (pattern, map)
+        // The permuted matrix's triangles without a general sort: entry
+        // `(r, c)` goes to column `max(inv r, inv c)` of the permuted upper
+        // triangle (rows unsorted), whose transpose is the lower triangle
+        // with sorted rows, whose transpose is the upper one sorted (each
+        // pass linear; the general builder was 5 ms of the gait's set-up).
+        let (upper_unsorted, to_unsorted) = {
+            let mut colptr = vec![0usize; n + 1];
+            let inv = &inv;
+            let entries = (0..n).flat_map(|c| {
+                pattern.rowval[pattern.colptr[c]..pattern.colptr[c + 1]]
+                    .iter()
+                    .map(move |&r| (inv[r].min(inv[c]), inv[r].max(inv[c])))
+            });
+            entries.clone().for_each(|(_, j)| colptr[j + 1] += 1);
+            (0..n).for_each(|j| colptr[j + 1] += colptr[j]);
+            let mut next = colptr.clone();
+            let mut rowval = vec![0usize; pattern.nnz()];
+            let map: Vec<usize> = entries
+                .map(|(i, j)| {
+                    let slot = next[j];
+                    next[j] += 1;
+                    rowval[slot] = i;
+                    slot
+                })
+                .collect();
+            (
+                CscPattern {
+                    nrows: n,
+                    ncols: n,
+                    colptr,
+                    rowval,
+                },
+                map,
+            )
         };
-        let (upper, upper_map) = permuted(false);
+        let (lower, unsorted_to_lower) = transpose(&upper_unsorted);
+        let (upper, lower_to_upper) = transpose(&lower);
         let symbolic = factorize_symbolic_cholesky(
             SymbolicSparseColMatRef::new_checked(n, n, &upper.colptr, None, &upper.rowval),
             Side::Upper,
@@ -129,11 +148,15 @@ impl SymmetricFactor {
             CholeskySymbolicParams::default(),
         )
         .map_err(|e| format!("symbolic Cholesky failed: {e:?}"))?;
-        let supernodal = matches!(symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_));
-        let (side, (numeric, slot_map)) = if supernodal {
-            (Side::Lower, permuted(true))
-        } else {
-            (Side::Upper, (upper, upper_map))
+        // The triangle the numeric factorisation reads without copying:
+        // the lower for a supernodal factor, the upper for a simplicial one.
+        let to_lower: Vec<usize> = to_unsorted.iter().map(|&u| unsorted_to_lower[u]).collect();
+        let (side, numeric, slot_map) = match symbolic.raw() {
+            SymbolicCholeskyRaw::Supernodal(_) => (Side::Lower, lower, to_lower),
+            SymbolicCholeskyRaw::Simplicial(_) => {
+                let to_upper = to_lower.iter().map(|&l| lower_to_upper[l]).collect();
+                (Side::Upper, upper, to_upper)
+            }
         };
         let work =
             MemBuffer::try_new(scratch(&symbolic, 1)).map_err(|_| "out of memory".to_string())?;
@@ -318,6 +341,34 @@ impl SymmetricFactor {
         }
         true
     }
+}
+
+/// The transpose of a square pattern (rows of the input in any order; the
+/// output's come sorted, as its columns are filled in row order), with the
+/// output slot of every input slot.
+fn transpose(a: &CscPattern) -> (CscPattern, Vec<usize>) {
+    let n = a.ncols;
+    let mut colptr = vec![0usize; n + 1];
+    a.rowval.iter().for_each(|&r| colptr[r + 1] += 1);
+    (0..n).for_each(|j| colptr[j + 1] += colptr[j]);
+    let mut next = colptr.clone();
+    let mut rowval = vec![0usize; a.nnz()];
+    let mut map = vec![0usize; a.nnz()];
+    for c in 0..n {
+        for p in a.colptr[c]..a.colptr[c + 1] {
+            let r = a.rowval[p];
+            rowval[next[r]] = c;
+            map[p] = next[r];
+            next[r] += 1;
+        }
+    }
+    let t = CscPattern {
+        nrows: n,
+        ncols: n,
+        colptr,
+        rowval,
+    };
+    (t, map)
 }
 
 /// `y <- (L D L^T)^-1 y` for one right-hand side, in the factor's order.
