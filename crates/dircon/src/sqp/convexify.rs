@@ -37,9 +37,19 @@ pub(crate) struct QpHessian {
     pub diag_slot: Vec<usize>,
     /// Model-Hessian slot -> P slot.
     h_to_p: Vec<usize>,
-    /// `(P slot, triplet a, triplet b, weight)` of every product
-    /// `J_a J_b` of two entries of one equality row.
-    pairs: Vec<(usize, usize, usize, f64)>,
+    /// Every product `J_a J_b` of two entries of one equality row.
+    pairs: Vec<Product>,
+}
+
+/// One product `weight J_a J_b` of two Jacobian entries (triplets `a`, `b`)
+/// into slot `slot` of `P`, in 16 bytes: the gait has some 434,000, read
+/// at every convexification, and as four 8-byte fields they were 14 MB.
+#[derive(Clone, Copy, Debug)]
+struct Product {
+    slot: u32,
+    a: u32,
+    b: u32,
+    weight: f32,
 }
 
 impl QpHessian {
@@ -47,7 +57,11 @@ impl QpHessian {
     /// [`CscBuilder`]: the equality rows' entries give some 434,000
     /// products on the gait, and sorting them was 26 of the solver's 44 ms
     /// of set-up (measured).
-    fn new(h: &HessianPattern, jac: &JacobianPattern, equality_row: &[bool]) -> Self {
+    fn new(
+        h: &HessianPattern,
+        jac: &JacobianPattern,
+        equality_row: &[bool],
+    ) -> Result<Self, String> {
         let n = h.csc.ncols;
         // The equality rows' triplets by row, and by column.
         let mut by_row: Vec<Vec<usize>> = vec![Vec::new(); jac.m];
@@ -62,7 +76,16 @@ impl QpHessian {
         let mut rowval: Vec<usize> = Vec::with_capacity(2 * h.csc.nnz());
         let mut h_to_p = vec![0usize; h.csc.nnz()];
         let mut diag_slot = vec![0usize; n];
-        let mut pairs = Vec::new();
+        // Each equality row of k entries gives k (k + 1) / 2 products.
+        let products: usize = by_row.iter().map(|r| r.len() * (r.len() + 1) / 2).sum();
+        // P's slots are at most the Hessian's, the diagonal and the products.
+        if jac.nnz().max(h.csc.nnz() + n + products) > u32::MAX as usize {
+            return Err(format!(
+                "the QP Hessian's {products} products of equality-row entries exceed its 32-bit indices"
+            ));
+        }
+        let index32 = |i: usize| i as u32;
+        let mut pairs = Vec::with_capacity(products);
         // `slot_of[r]`: the slot of row r in the current column, when
         // `mark[r] == c`.
         let (mut mark, mut slot_of) = (vec![usize::MAX; n], vec![0usize; n]);
@@ -106,11 +129,12 @@ impl QpHessian {
                 h_to_p[p] = slot_of[h.csc.rowval[p]];
             }
             diag_slot[c] = slot_of[c];
-            pairs.extend(
-                column_pairs
-                    .iter()
-                    .map(|&(ca, ka, kb, w)| (slot_of[ca], ka, kb, w)),
-            );
+            pairs.extend(column_pairs.iter().map(|&(ca, ka, kb, w)| Product {
+                slot: index32(slot_of[ca]),
+                a: index32(ka),
+                b: index32(kb),
+                weight: w as f32,
+            }));
         }
         let csc = CscPattern {
             nrows: n,
@@ -118,12 +142,12 @@ impl QpHessian {
             colptr,
             rowval,
         };
-        Self {
+        Ok(Self {
             csc,
             diag_slot,
             h_to_p,
             pairs,
-        }
+        })
     }
 
     /// Writes `H + delta I` (model-Hessian pattern) into `out`.
@@ -162,7 +186,7 @@ impl Convexifier {
         jac: &JacobianPattern,
         equality_row: &[bool],
     ) -> Result<Self, String> {
-        let qp_hessian = QpHessian::new(h, jac, equality_row);
+        let qp_hessian = QpHessian::new(h, jac, equality_row)?;
         let nnz = qp_hessian.csc.nnz();
         Ok(Self {
             factor: SymmetricFactor::new(&qp_hessian.csc)?,
@@ -223,8 +247,9 @@ impl Convexifier {
         self.jtj.fill(0.0);
         let use_sigma = use_sigma && !self.qp_hessian.pairs.is_empty();
         if use_sigma {
-            for &(slot, a, b, w) in &self.qp_hessian.pairs {
-                self.jtj[slot] += w * jac[a] * jac[b];
+            for p in &self.qp_hessian.pairs {
+                self.jtj[p.slot as usize] +=
+                    f64::from(p.weight) * jac[p.a as usize] * jac[p.b as usize];
             }
         }
         let scale = self
@@ -312,7 +337,7 @@ mod tests {
         ];
         let jac = JacobianPattern::new(3, n, &triplets).unwrap();
         let equality = [true, false, true];
-        let q = QpHessian::new(&h, &jac, &equality);
+        let q = QpHessian::new(&h, &jac, &equality).unwrap();
         let hv = [2.0, -1.0, 3.0];
         let jv = [1.0, 2.0, 0.5, -1.0, 7.0, 9.0, 3.0, -2.0];
         let sigma = 0.7;
@@ -322,8 +347,9 @@ mod tests {
         for (k, &slot) in q.h_to_p.iter().enumerate() {
             p[slot] += hess[k];
         }
-        for &(slot, a, b, w) in &q.pairs {
-            p[slot] += sigma * w * jv[a] * jv[b];
+        for pr in &q.pairs {
+            let (slot, a, b) = (pr.slot as usize, pr.a as usize, pr.b as usize);
+            p[slot] += sigma * f64::from(pr.weight) * jv[a] * jv[b];
         }
         // Dense: H (upper) + sigma J_E'J_E with duplicates summed.
         let mut dense_j = [[0.0; 5]; 3];
