@@ -15,6 +15,7 @@ use thiserror::Error;
 
 use crate::cli::{Cli, Cmd, RunArgs};
 use crate::config::{PERIOD_NS, Settings, SettingsError};
+use crate::console::{self, say};
 use crate::engine::{Engine, RunResult, exit};
 use crate::log::writer::{self, LogError, RunInfo};
 use crate::log::{Event, EventRecord, LogSender, Record};
@@ -83,21 +84,28 @@ pub fn main() -> ExitCode {
 fn report_main(file: &Path, json: bool) -> u8 {
     match report::report_file(file) {
         Ok(r) if json => match serde_json::to_string_pretty(&r) {
-            Ok(s) => {
-                println!("{s}");
-                exit::OK
-            }
+            Ok(s) => printed(console::write(format_args!("{s}\n"))),
             Err(e) => {
                 eprintln!("runtime: error: {e}");
                 exit::INTERNAL
             }
         },
-        Ok(r) => {
-            print!("{r}");
-            exit::OK
-        }
+        Ok(r) => printed(console::write(format_args!("{r}"))),
         Err(e) => {
             eprintln!("runtime: error: {e}");
+            exit::BAD_INPUT
+        }
+    }
+}
+
+/// The exit code of a command whose output is the point of it: a failure
+/// to write it (other than a reader that has gone) is bad input, as in
+/// `dircon`.
+fn printed(written: std::io::Result<()>) -> u8 {
+    match written {
+        Ok(()) => exit::OK,
+        Err(e) => {
+            eprintln!("runtime: error: cannot write to standard output: {e}");
             exit::BAD_INPUT
         }
     }
@@ -106,7 +114,7 @@ fn report_main(file: &Path, json: bool) -> u8 {
 fn recover_main(input: &Path, output: &Path) -> u8 {
     match crate::read::recover(input, output) {
         Ok(r) => {
-            println!(
+            say!(
                 "runtime: recovered {} messages and {} metadata records into {}{}",
                 r.messages,
                 r.metadata,
@@ -290,10 +298,10 @@ fn execute<B: Bus>(
             p.settings.slow_time,
             10 * p.settings.slow_time
         );
-        println!("runtime: {n}");
+        say!("runtime: {n}");
         note(&mut log, n);
     }
-    println!(
+    say!(
         "runtime: {} drivers on {iface}; {} x {} samples of {}; log {}",
         p.map.joints.len(),
         p.settings.cycles,
@@ -307,7 +315,7 @@ fn execute<B: Bus>(
     let logged = handle.finish();
     print_summary(&result, p);
     match logged {
-        Ok(s) => println!(
+        Ok(s) => say!(
             "runtime: log {}: {} messages, {} records dropped",
             p.log_path.display(),
             s.messages,
@@ -347,15 +355,15 @@ fn print_summary(r: &RunResult, p: &Prepared) {
                 .map_or(String::new(), |(_, f)| f.describe(&p.map))
         ),
     };
-    println!("runtime: {what} (exit code {})", r.exit_code());
+    say!("runtime: {what} (exit code {})", r.exit_code());
     if let Some((j, n)) = r.exit_unconfirmed {
-        println!(
+        say!(
             "runtime: WARNING: {n} driver(s) did not confirm exit motor mode, the first {}",
             p.map.joints[j].name
         );
     }
     for line in r.timing.to_string().lines() {
-        println!("runtime: {line}");
+        say!("runtime: {line}");
     }
     for (j, (c, l)) in p
         .map
@@ -364,7 +372,7 @@ fn print_summary(r: &RunResult, p: &Prepared) {
         .zip(r.clamps.iter().zip(&r.limit_clamps))
     {
         if c.total() + l > 0 {
-            println!(
+            say!(
                 "runtime: {}: {l} commands clamped to the joint limits, {} fields to the \
                  protocol ranges",
                 j.name,
@@ -373,9 +381,11 @@ fn print_summary(r: &RunResult, p: &Prepared) {
         }
     }
     if r.late_replies + r.send_failures + r.bus_warnings > 0 {
-        println!(
+        say!(
             "runtime: {} late replies, {} failed sends, {} bus warnings",
-            r.late_replies, r.send_failures, r.bus_warnings
+            r.late_replies,
+            r.send_failures,
+            r.bus_warnings
         );
     }
 }

@@ -253,6 +253,37 @@ fn a_dry_run_completes_and_its_log_reports() {
     );
 }
 
+/// Standard output a pipe whose reader has gone (`runtime ... | head`):
+/// the run completes and the report is written as far as anyone reads it,
+/// neither of them a panic reported as an internal error.
+#[test]
+fn a_reader_that_has_gone_is_no_error() {
+    let gone = || {
+        let (reader, writer) = std::io::pipe().expect("a pipe");
+        drop(reader);
+        Stdio::from(writer)
+    };
+    let (dir, traj, cfg) = inputs("gone");
+    let log = dir.join("run.mcap");
+    let o = bin()
+        .args(["--dry-run", "--trajectory", s(&traj), "--config", s(&cfg)])
+        .args(["--log", s(&log)])
+        .args(quick_args(1))
+        .stdout(gone())
+        .output()
+        .expect("run the runtime binary");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(!err.contains("internal error"), "{err}");
+    assert!(read_log(&log).is_ok(), "the run's log is whole");
+    for args in [vec!["report", s(&log)], vec!["report", "--json", s(&log)]] {
+        let r = bin().args(&args).stdout(gone()).output().expect("report");
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(0), "{args:?}: {err}");
+        assert!(!err.contains("internal error"), "{args:?}: {err}");
+    }
+}
+
 #[test]
 fn sigint_during_a_dry_run_stands_down_and_exits_130() {
     let (dir, traj, cfg) = inputs("sigint");

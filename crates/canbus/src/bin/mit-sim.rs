@@ -179,9 +179,13 @@ const EXIT_INTERRUPTED: u8 = 130;
 fn main() -> ExitCode {
     let args = Args::parse();
     if args.list_presets {
+        // `writeln!`, not `println!`: a reader that has gone
+        // (`mit-sim --list-presets | head`) ends the list, not in a panic.
+        let mut out = std::io::stdout().lock();
         for p in PRESETS {
             let r = &p.ranges;
-            println!(
+            let _ = writeln!(
+                out,
                 "{:<14} P ±{} V ±{} KP {}-{} KD {}-{} T ±{} reply {} bytes  ({})",
                 p.name,
                 r.p.max,
@@ -274,7 +278,9 @@ fn run(args: &Args) -> Result<ExitCode, (u8, String)> {
             args.slow_time
         );
     }
-    println!(
+    // As for the presets: the drivers serve on whether anyone reads this.
+    let _ = writeln!(
+        std::io::stdout(),
         "mit-sim: ready: serving {} drivers on {iface} (CAN ids {}){note}",
         map.joints.len(),
         ids.join(",")
