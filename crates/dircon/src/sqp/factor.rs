@@ -53,7 +53,8 @@ fn scratch(symbolic: &SymbolicCholesky<usize>, columns: usize) -> StackReq {
 /// factorisation and the buffers for numeric ones.
 ///
 /// The matrix is handed to faer already in the factor's order, as the
-/// lower triangle it factors: given the caller's upper triangle with a
+/// triangle it factors (the lower for a supernodal factor, the upper for
+/// a simplicial one): given the caller's upper triangle with a
 /// fill-reducing permutation, faer permutes and transposes the whole
 /// matrix at every numeric factorisation (about 0.4 ms of each 4.4 ms
 /// LDL^T of the gait's KKT matrix, perf); here that is a gather through a
@@ -78,14 +79,15 @@ pub(crate) struct SymmetricFactor {
     work: MemBuffer,
     /// Right-hand sides `work` has room for in one solve.
     work_columns: usize,
-    /// The permuted right-hand sides of a solve, row-major.
+    /// The right-hand sides of a solve in the factor's order
+    /// (column-major).
     permuted: Vec<f64>,
     kind: Kind,
 }
 
 impl SymmetricFactor {
     /// Symbolic analysis of `pattern` (upper triangle, rows sorted): AMD
-    /// order, then the permuted lower triangle and its symbolic factor.
+    /// order, then the permuted triangles and the symbolic factor.
     pub fn new(pattern: &CscPattern) -> Result<Self, String> {
         let n = pattern.ncols;
         let mut fwd = vec![0usize; n];
@@ -185,7 +187,7 @@ impl SymmetricFactor {
     }
 
     /// Gathers the caller's values (on its upper-triangle pattern) into the
-    /// permuted lower triangle.
+    /// permuted triangle.
     fn gather(&mut self, values: &[f64]) {
         for (&slot, &v) in self.slot_map.iter().zip(values) {
             self.permuted_values[slot] = v;
@@ -304,6 +306,9 @@ impl SymmetricFactor {
         let n = self.n;
         if self.kind == Kind::None {
             return false;
+        }
+        if columns == 0 {
+            return true;
         }
         if columns > self.work_columns {
             let Ok(work) = MemBuffer::try_new(scratch(&self.symbolic, columns)) else {
