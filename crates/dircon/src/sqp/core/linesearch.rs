@@ -49,12 +49,8 @@ impl Run<'_> {
         if filter_mode
             && self.residuals.inf_pr > self.settings().tol_primal.max(self.filter.theta_min())
         {
-            if self.it.violation < 0.99 * self.best_violation {
-                self.best_violation = self.it.violation;
-                self.last_violation_progress = self.iteration;
-            }
-            // No progress on the violation for ten iterations: restore.
-            if self.restoration.is_none() && self.iteration >= self.last_violation_progress + 10 {
+            let (iteration, violation, f) = (self.iteration, self.it.violation, self.it.f);
+            if self.stagnation.observe(iteration, violation, f) && self.restoration.is_none() {
                 log.message(self.iteration, "violation stagnates: restoration");
                 self.restoration = Some(self.it.violation);
             }
@@ -196,8 +192,8 @@ impl Run<'_> {
         if trial.violation <= 0.9 * entry && self.filter.acceptable(trial.violation, trial.f) {
             log.message(self.iteration, "restoration ends");
             self.restoration = None;
-            self.best_violation = trial.violation;
-            self.last_violation_progress = self.iteration;
+            self.stagnation
+                .restart(self.iteration, trial.violation, trial.f);
         }
         let step = Step {
             d: sol.d,

@@ -6,5 +6,6 @@ pub(crate) mod linesearch;
 pub(crate) mod multipliers;
 pub(crate) mod residuals;
 pub(crate) mod solver;
+pub(crate) mod stagnation;
 pub(crate) mod step;
 pub(crate) mod traits;

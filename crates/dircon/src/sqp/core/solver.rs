@@ -36,6 +36,7 @@ use super::super::solution::{InfeasibilityReport, SqpSolution, SqpStatus, Violat
 use super::super::structure::ProblemStructure;
 use super::iterate::{Iterate, project};
 use super::residuals::{KktResiduals, kkt_residuals};
+use super::stagnation::Stagnation;
 use super::traits::{IterationLog, MeritFunction, ScaledProblem};
 
 /// A primal-dual warm start: multipliers in the sign convention of
@@ -340,9 +341,9 @@ pub(crate) struct Run<'s> {
     pub hessian_stale: bool,
     /// In the restoration phase: the violation when it began.
     pub restoration: Option<f64>,
-    /// Smallest violation seen, and the iteration it was seen.
-    pub best_violation: f64,
-    pub last_violation_progress: usize,
+    /// Whether the iterates still make progress while the violation
+    /// matters.
+    pub stagnation: Stagnation,
     /// Consecutive elastic steps, and the violation when they began.
     pub elastic_streak: usize,
     pub elastic_streak_violation: f64,
@@ -376,8 +377,7 @@ impl<'s> Run<'s> {
             hess_convex: false,
             hessian_stale: true,
             restoration: None,
-            best_violation: f64::INFINITY,
-            last_violation_progress: 0,
+            stagnation: Stagnation::default(),
             elastic_streak: 0,
             elastic_streak_violation: f64::INFINITY,
             iteration: 0,
