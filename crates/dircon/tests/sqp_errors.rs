@@ -63,6 +63,34 @@ impl DenseProblem for NoRoot {
     }
 }
 
+/// The parabola `z1 = z0^2` in the box `[-3, 3] x [1, 5]`, nearest to
+/// (1, 1), from (0.1, 1): there the linearisation `0.99 - 0.2 d0 + d1 = 0`
+/// needs `d0 >= 4.95`, past the box, so the first QP is inconsistent,
+/// though the problem is not (its solution is (1, 1)).
+struct SteepParabola;
+
+impl DenseProblem for SteepParabola {
+    fn n(&self) -> usize {
+        2
+    }
+    fn m(&self) -> usize {
+        1
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![-3.0, 1.0], vec![3.0, 5.0])
+    }
+    fn constraint_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0], vec![0.0])
+    }
+    fn f<T: Scalar>(&self, x: &[T]) -> T {
+        let (a, b) = (x[0] - 1.0, x[1] - 1.0);
+        a * a + b * b
+    }
+    fn c<T: Scalar>(&self, x: &[T]) -> Vec<T> {
+        vec![x[1] - x[0] * x[0]]
+    }
+}
+
 /// Names its rows, as the DIRCON layer will.
 struct Named<D: DenseProblem>(AdNlp<D>);
 
@@ -140,6 +168,20 @@ fn infeasible_problem_ends_locally_infeasible_and_names_the_rows() {
     assert!((report.total_violation - (3.0 - 2f64.sqrt())).abs() < 1e-3);
     let text = report.to_string();
     assert!(text.contains("collocation[mode 1][knot"), "{text}");
+}
+
+#[test]
+fn an_inconsistent_linearisation_is_left_by_an_elastic_step() {
+    let mut nlp = AdNlp::new(SteepParabola);
+    let mut solver = SqpSolver::new(&nlp, quiet()).unwrap();
+    let sol = solver.solve(&mut nlp, &[0.1, 1.0], None).unwrap();
+    assert_eq!(sol.status, SqpStatus::Converged, "{:?}", sol.counters);
+    assert!((sol.z[0] - 1.0).abs() < 1e-6 && (sol.z[1] - 1.0).abs() < 1e-6);
+    assert!(sol.counters.elastic_solves >= 1, "{:?}", sol.counters);
+    // Its elastic step removes more than the steering fraction (a tenth)
+    // of the whole violation, so the best possible reduction, the
+    // feasibility QP's, is never needed.
+    assert_eq!(sol.counters.feasibility_solves, 0, "{:?}", sol.counters);
 }
 
 #[test]

@@ -11,9 +11,10 @@
 //!    the QP fails, the elastic QP, with its penalty steered so that the
 //!    step achieves a fair share of the best possible reduction of the
 //!    linearised violation (Byrd, Nocedal & Waltz's steering rule); that
-//!    best reduction comes from the feasibility QP, and when it is nil while
-//!    the constraints are violated, the point is a stationary point of the
-//!    violation: local infeasibility.
+//!    best reduction comes from the feasibility QP (solved only for a step
+//!    that removes less than that fraction of the whole violation), and when
+//!    it is nil while the constraints are violated, the point is a
+//!    stationary point of the violation: local infeasibility.
 
 use super::super::convexify::QpHessian;
 use super::super::eqp::{EqpData, linearized_violation, model_value, solve_eqp};
@@ -398,21 +399,14 @@ impl Run<'_> {
         mut qp_iterations: u32,
         log: &mut L,
     ) -> Result<StepOutcome, SqpError> {
-        let Some((best, d_feas, feas)) = self.feasibility_measure(tol)? else {
-            log.message(self.iteration, "feasibility QP failed");
-            return Ok(StepOutcome::Failed(SqpStatus::QpFailure));
-        };
-        qp_seconds += feas.build_seconds + feas.solve_seconds;
-        qp_iterations += feas.iterations;
-        if self.is_infeasible_stationary(best, d_feas) {
-            log.message(
-                self.iteration,
-                &format!("no step reduces the violation (best {best:.2e}, |d| {d_feas:.2e}): locally infeasible"),
-            );
-            return Ok(StepOutcome::LocallyInfeasible);
-        }
         let pen = self.settings().penalty;
         let mut nu = self.merit.penalty();
+        // The best reduction is at most the whole violation, so a step that
+        // removes the steering fraction of the whole violation meets the
+        // rule whatever the best is: the feasibility QP (an elastic-size
+        // Clarabel solve, 15-20 iterations on the gait) runs only for a
+        // step that falls short.
+        let mut best_known: Option<f64> = None;
         let mut accepted = None;
         for _ in 0..8 {
             let sol = self.solve_clarabel(true, &p, QpObjective::Model { penalty: nu }, tol)?;
@@ -436,9 +430,30 @@ impl Run<'_> {
                 &mut self.scratch_m,
             );
             let reduction = self.it.violation - lin;
-            let enough = reduction >= pen.steering_fraction * best;
             accepted = Some(sol);
-            if enough || nu >= pen.max {
+            if reduction >= pen.steering_fraction * self.it.violation {
+                break;
+            }
+            let best = match best_known {
+                Some(best) => best,
+                None => {
+                    let Some((found, d_feas, feas)) = self.feasibility_measure(tol)? else {
+                        log.message(self.iteration, "feasibility QP failed");
+                        return Ok(StepOutcome::Failed(SqpStatus::QpFailure));
+                    };
+                    qp_seconds += feas.build_seconds + feas.solve_seconds;
+                    qp_iterations += feas.iterations;
+                    if self.is_infeasible_stationary(found, d_feas) {
+                        log.message(
+                            self.iteration,
+                            &format!("no step reduces the violation (best {found:.2e}, |d| {d_feas:.2e}): locally infeasible"),
+                        );
+                        return Ok(StepOutcome::LocallyInfeasible);
+                    }
+                    *best_known.insert(found)
+                }
+            };
+            if reduction >= pen.steering_fraction * best || nu >= pen.max {
                 break;
             }
             nu = (nu * 10.0).min(pen.max);
