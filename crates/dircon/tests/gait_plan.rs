@@ -234,6 +234,30 @@ fn an_impossible_stride_ends_infeasible_and_names_what_stays_violated() {
 }
 
 #[test]
+fn a_one_newton_metre_torque_limit_ends_infeasible() {
+    // The legs cannot carry the robot on 1 N m: every linearisation is
+    // inconsistent and the violation stalls near 1 after some forty elastic
+    // steps (before the stall was judged in windows, the solve ran to its
+    // iteration limit, 424 iterations and over two minutes).
+    let options = PlanOptions {
+        config: GaitConfig {
+            torque_limit_nm: 1.0,
+            ..GaitConfig::default()
+        },
+        max_iter: 150,
+        ..PlanOptions::default()
+    };
+    let p = plan(DEFAULT_URDF, &options).unwrap();
+    assert!(!p.summary.converged);
+    assert_eq!(
+        p.summary.status, "infeasible",
+        "after {} iterations: {:?}",
+        p.summary.iterations, p.summary.violated_families
+    );
+    assert!(!p.summary.violated_families.is_empty());
+}
+
+#[test]
 fn a_bad_configuration_names_its_line() {
     let e = GaitConfig::from_toml("stride_m = 0.2\nbogus = 1\n").unwrap_err();
     assert!(e.contains("line 2") && e.contains("bogus"), "{e}");

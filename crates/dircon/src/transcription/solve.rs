@@ -15,11 +15,12 @@
 //! noise level of the violation, the complementarity just above
 //! tolerance: 1.2e-6 after 55 iterations), a polishing stage with the
 //! projected curvature from that point, multipliers warm-started, ends it
-//! in a few iterations.
+//! in a few iterations. A solve that ends locally infeasible gets no
+//! polish.
 
 use super::curvature::Curvature;
 use super::nlp::DirconNlp;
-use crate::sqp::{SqpError, SqpSettings, SqpSolution, SqpSolver, Timings, WarmStart};
+use crate::sqp::{SqpError, SqpSettings, SqpSolution, SqpSolver, SqpStatus, Timings, WarmStart};
 
 /// What [`solve`] did.
 #[derive(Debug)]
@@ -107,7 +108,12 @@ pub fn solve(
     let mut solver = SqpSolver::new(nlp, settings)?;
     let solution = solver.solve(nlp, &start, warm_from.as_ref().map(warm))?;
     earlier.extend(warm_from);
-    if solution.status.is_converged() || !matches!(nlp.curvature, Curvature::Adaptive { .. }) {
+    // Locally infeasible constraints stay so with another Hessian model:
+    // the polish is for an endgame that did not converge.
+    if solution.status.is_converged()
+        || solution.status == SqpStatus::LocalInfeasibility
+        || !matches!(nlp.curvature, Curvature::Adaptive { .. })
+    {
         return Ok(DirconSolve { solution, earlier });
     }
     let adaptive = nlp.curvature;

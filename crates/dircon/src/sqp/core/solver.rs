@@ -533,8 +533,12 @@ impl<'s> Run<'s> {
     /// feasibility test cannot see: every one of `ELASTIC_STALL` steps in a
     /// row needed the elastic QP (no linearisation was consistent) and the
     /// violation fell by less than a tenth over them. On the gait with a
-    /// 1 N m torque limit the elastic steps went on for hundreds of
-    /// iterations, the violation creeping from 1.08 to 1.07 (measured).
+    /// 1 N m torque limit the elastic steps go on for hundreds of
+    /// iterations, the violation falling from 17 to 1.1 in the first 40
+    /// and then creeping from 1.08 to 1.07 (measured). The streak is judged
+    /// in windows of `ELASTIC_STALL` steps, each against the violation at
+    /// its start, so that a fall early in a long streak does not hide the
+    /// stall after it.
     fn elastic_stalled(&mut self, source: StepSource) -> bool {
         const ELASTIC_STALL: usize = 25;
         if source != StepSource::ElasticQp {
@@ -545,8 +549,12 @@ impl<'s> Run<'s> {
             self.elastic_streak_violation = self.residuals.inf_pr;
         }
         self.elastic_streak += 1;
-        self.elastic_streak >= ELASTIC_STALL
-            && self.residuals.inf_pr > 0.9 * self.elastic_streak_violation
+        if self.elastic_streak < ELASTIC_STALL {
+            return false;
+        }
+        // The next elastic step opens the next window.
+        self.elastic_streak = 0;
+        self.residuals.inf_pr > 0.9 * self.elastic_streak_violation
             && self.residuals.inf_pr > self.settings().tol_primal
     }
 
