@@ -212,38 +212,11 @@ fn the_trajectory_file_follows_the_conventions() {
     assert!((rows[0][tau] - knot.u[j]).abs() < 1e-8);
 }
 
-#[test]
-fn an_impossible_stride_ends_infeasible_and_names_what_stays_violated() {
-    // 2 m in 0.72 s, with legs 0.8 m long.
+/// Plans `config` (at most 150 iterations) and checks that it ends
+/// infeasible, naming the families that stay violated.
+fn assert_infeasible(config: GaitConfig) {
     let options = PlanOptions {
-        config: GaitConfig {
-            stride_m: 2.0,
-            ..GaitConfig::default()
-        },
-        max_iter: 150,
-        ..PlanOptions::default()
-    };
-    let p = plan(DEFAULT_URDF, &options).unwrap();
-    assert!(!p.summary.converged);
-    assert_eq!(
-        p.summary.status, "infeasible",
-        "{:?}",
-        p.summary.violated_families
-    );
-    assert!(!p.summary.violated_families.is_empty());
-}
-
-#[test]
-fn a_one_newton_metre_torque_limit_ends_infeasible() {
-    // The legs cannot carry the robot on 1 N m: every linearisation is
-    // inconsistent and the violation stalls near 1 after some forty elastic
-    // steps (before the stall was judged in windows, the solve ran to its
-    // iteration limit, 424 iterations and over two minutes).
-    let options = PlanOptions {
-        config: GaitConfig {
-            torque_limit_nm: 1.0,
-            ..GaitConfig::default()
-        },
+        config,
         max_iter: 150,
         ..PlanOptions::default()
     };
@@ -255,6 +228,27 @@ fn a_one_newton_metre_torque_limit_ends_infeasible() {
         p.summary.iterations, p.summary.violated_families
     );
     assert!(!p.summary.violated_families.is_empty());
+}
+
+#[test]
+fn an_impossible_stride_ends_infeasible_and_names_what_stays_violated() {
+    // 2 m in 0.72 s, with legs 0.8 m long.
+    assert_infeasible(GaitConfig {
+        stride_m: 2.0,
+        ..GaitConfig::default()
+    });
+}
+
+#[test]
+fn a_one_newton_metre_torque_limit_ends_infeasible() {
+    // The legs cannot carry the robot on 1 N m: every linearisation is
+    // inconsistent and the violation stalls near 1 after some forty elastic
+    // steps (before the stall was judged in windows, the solve ran to its
+    // iteration limit, 424 iterations and over two minutes).
+    assert_infeasible(GaitConfig {
+        torque_limit_nm: 1.0,
+        ..GaitConfig::default()
+    });
 }
 
 #[test]
