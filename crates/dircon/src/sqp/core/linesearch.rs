@@ -23,6 +23,7 @@ use super::super::settings::Globalization;
 use super::super::solution::SqpStatus;
 use super::iterate::{TrialPoint, project};
 use super::solver::Run;
+use super::stagnation::WINDOW as STAGNATION_WINDOW;
 use super::step::{Step, StepMode, StepOutcome};
 use super::traits::{IterationLog, MeritFunction, ScaledProblem};
 
@@ -51,7 +52,10 @@ impl Run<'_> {
         {
             let (iteration, violation, f) = (self.iteration, self.it.violation, self.it.f);
             if self.stagnation.observe(iteration, violation, f) && self.restoration.is_none() {
-                log.message(self.iteration, "violation stagnates: restoration");
+                log.message(
+                    self.iteration,
+                    &format!("no progress on the violation or the objective in {STAGNATION_WINDOW} iterations: restoration"),
+                );
                 self.restoration = Some(self.it.violation);
             }
         }

@@ -10,7 +10,7 @@
 //! each (and no seed of 1 to 40 gained from it).
 
 /// Iterations without progress after which the iterates stagnate.
-const WINDOW: usize = 10;
+pub(crate) const WINDOW: usize = 10;
 
 /// The lowest violation and objective seen, and when either last fell.
 #[derive(Clone, Debug)]
