@@ -50,8 +50,10 @@ impl Run<'_> {
         if filter_mode
             && self.residuals.inf_pr > self.settings().tol_primal.max(self.filter.theta_min())
         {
-            let (iteration, violation, f) = (self.iteration, self.it.violation, self.it.f);
-            if self.stagnation.observe(iteration, violation, f) && self.restoration.is_none() {
+            let stagnates = self
+                .stagnation
+                .observe(self.iteration, self.it.violation, self.it.f);
+            if stagnates && self.restoration.is_none() {
                 log.message(
                     self.iteration,
                     &format!("no progress on the violation or the objective in {STAGNATION_WINDOW} iterations: restoration"),
