@@ -390,6 +390,33 @@ impl Run<'_> {
                 || best_reduction <= 1e-12 * self.it.violation.max(1.0))
     }
 
+    /// The best reduction of the linearised violation (the feasibility
+    /// QP's), its time and iterations added to the step's; `Err` with the
+    /// outcome that ends the step when that QP fails or finds the point a
+    /// stationary point of the violation.
+    fn best_reduction<L: IterationLog>(
+        &mut self,
+        tol: f64,
+        qp_seconds: &mut f64,
+        qp_iterations: &mut u32,
+        log: &mut L,
+    ) -> Result<Result<f64, StepOutcome>, SqpError> {
+        let Some((best, d_feas, feas)) = self.feasibility_measure(tol)? else {
+            log.message(self.iteration, "feasibility QP failed");
+            return Ok(Err(StepOutcome::Failed(SqpStatus::QpFailure)));
+        };
+        *qp_seconds += feas.build_seconds + feas.solve_seconds;
+        *qp_iterations += feas.iterations;
+        if self.is_infeasible_stationary(best, d_feas) {
+            log.message(
+                self.iteration,
+                &format!("no step reduces the violation (best {best:.2e}, |d| {d_feas:.2e}): locally infeasible"),
+            );
+            return Ok(Err(StepOutcome::LocallyInfeasible));
+        }
+        Ok(Ok(best))
+    }
+
     fn elastic_step<L: IterationLog>(
         &mut self,
         p: Vec<f64>,
@@ -436,22 +463,10 @@ impl Run<'_> {
             }
             let best = match best_known {
                 Some(best) => best,
-                None => {
-                    let Some((found, d_feas, feas)) = self.feasibility_measure(tol)? else {
-                        log.message(self.iteration, "feasibility QP failed");
-                        return Ok(StepOutcome::Failed(SqpStatus::QpFailure));
-                    };
-                    qp_seconds += feas.build_seconds + feas.solve_seconds;
-                    qp_iterations += feas.iterations;
-                    if self.is_infeasible_stationary(found, d_feas) {
-                        log.message(
-                            self.iteration,
-                            &format!("no step reduces the violation (best {found:.2e}, |d| {d_feas:.2e}): locally infeasible"),
-                        );
-                        return Ok(StepOutcome::LocallyInfeasible);
-                    }
-                    *best_known.insert(found)
-                }
+                None => match self.best_reduction(tol, &mut qp_seconds, &mut qp_iterations, log)? {
+                    Ok(found) => *best_known.insert(found),
+                    Err(outcome) => return Ok(outcome),
+                },
             };
             if reduction >= pen.steering_fraction * best || nu >= pen.max {
                 break;
