@@ -252,6 +252,20 @@ fn a_one_newton_metre_torque_limit_ends_infeasible() {
 }
 
 #[test]
+fn the_iteration_limit_holds_for_the_whole_solve() {
+    // Four iterations are far too few for the gait; the adaptive stage
+    // stops at the limit, and the polishing stage after it (which used to
+    // get four more) has none left.
+    let options = PlanOptions {
+        max_iter: 4,
+        ..PlanOptions::default()
+    };
+    let p = plan(DEFAULT_URDF, &options).unwrap();
+    assert_eq!(p.summary.status, "iteration_limit");
+    assert_eq!(p.summary.iterations, 4);
+}
+
+#[test]
 fn a_bad_configuration_names_its_line() {
     let e = GaitConfig::from_toml("stride_m = 0.2\nbogus = 1\n").unwrap_err();
     assert!(e.contains("line 2") && e.contains("bogus"), "{e}");

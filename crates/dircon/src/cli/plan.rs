@@ -20,10 +20,10 @@ pub struct Problem {
     /// The robot's URDF [default: the built-in models/biped.urdf].
     #[arg(long)]
     pub urdf: Option<PathBuf>,
-    /// SQP iteration limit.
+    /// SQP iteration limit of each gait's solve (its stages together).
     #[arg(long, default_value_t = 400)]
     pub max_iter: usize,
-    /// Wall-clock limit of each solve, s.
+    /// Wall-clock limit of each gait's solve (its stages together), s.
     #[arg(long, default_value_t = 600.0)]
     pub time_limit: f64,
 }

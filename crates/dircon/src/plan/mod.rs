@@ -33,8 +33,9 @@ pub struct PlanOptions {
     /// Start from the walking guess perturbed with this seed.
     pub seed: Option<u64>,
     pub verbosity: Verbosity,
-    /// Wall-clock limit of the solve, s.
+    /// Wall-clock limit of the solve, all its stages together, s.
     pub time_limit: f64,
+    /// SQP iteration limit of the solve, all its stages together.
     pub max_iter: usize,
 }
 

@@ -17,9 +17,16 @@
 //! projected curvature from that point, multipliers warm-started, ends it
 //! in a few iterations. A solve that ends locally infeasible gets no
 //! polish.
+//!
+//! The iteration and time limits of the settings hold for the whole solve,
+//! all stages together: each stage gets what the earlier ones left, and a
+//! stage with nothing left does not run (a user's `--time-limit 60` used
+//! to allow a minute for the main stage and another for the polish).
 
 use super::curvature::Curvature;
 use super::nlp::DirconNlp;
+use std::time::Instant;
+
 use crate::sqp::{SqpError, SqpSettings, SqpSolution, SqpSolver, SqpStatus, Timings, WarmStart};
 
 /// What [`solve`] did.
@@ -56,6 +63,45 @@ impl DirconSolve {
     }
 }
 
+/// The iterations and time the stages may still use.
+struct Budget {
+    max_iter: usize,
+    time_limit: f64,
+    started: Instant,
+    used_iterations: usize,
+}
+
+impl Budget {
+    fn new(settings: &SqpSettings) -> Self {
+        Self {
+            max_iter: settings.max_iter,
+            time_limit: settings.time_limit,
+            started: Instant::now(),
+            used_iterations: 0,
+        }
+    }
+
+    fn spend(&mut self, stage: &SqpSolution) {
+        self.used_iterations += stage.iterations;
+    }
+
+    /// `settings` limited to what is left (a stage given none stops at its
+    /// starting point with the status of the limit reached).
+    fn left(&self, settings: &SqpSettings) -> SqpSettings {
+        SqpSettings {
+            max_iter: self.max_iter.saturating_sub(self.used_iterations),
+            time_limit: (self.time_limit - self.started.elapsed().as_secs_f64())
+                .max(f64::MIN_POSITIVE),
+            ..settings.clone()
+        }
+    }
+
+    fn exhausted(&self) -> bool {
+        self.used_iterations >= self.max_iter
+            || self.started.elapsed().as_secs_f64() >= self.time_limit
+    }
+}
+
 fn warm(s: &SqpSolution) -> WarmStart<'_> {
     WarmStart {
         constraint_multipliers: &s.constraint_multipliers,
@@ -74,6 +120,7 @@ pub fn solve(
     time_continuation: bool,
 ) -> Result<DirconSolve, SqpError> {
     let mut earlier = Vec::new();
+    let mut budget = Budget::new(&settings);
     let hs = nlp.problem.layout.h.clone();
     let free = hs
         .iter()
@@ -92,12 +139,14 @@ pub fn solve(
         }
         // Pinned bounds change the QP's structure (equalities instead of
         // ranges), so each stage has its own solver.
-        let pinned = SqpSolver::new(nlp, settings.clone()).and_then(|mut s| s.solve(nlp, z0, None));
+        let pinned =
+            SqpSolver::new(nlp, budget.left(&settings)).and_then(|mut s| s.solve(nlp, z0, None));
         for (&h, &(lo, hi)) in hs.iter().zip(&saved) {
             nlp.problem.lower[h] = lo;
             nlp.problem.upper[h] = hi;
         }
         let pinned = pinned?;
+        budget.spend(&pinned);
         if pinned.status.is_converged() {
             start = pinned.z.clone();
             warm_from = Some(pinned);
@@ -105,8 +154,11 @@ pub fn solve(
             earlier.push(pinned);
         }
     }
-    let mut solver = SqpSolver::new(nlp, settings)?;
+    // Even after a pinned stage that used up the limits, the free stage
+    // runs (and stops at once), so that the answer is of the problem asked.
+    let mut solver = SqpSolver::new(nlp, budget.left(&settings))?;
     let solution = solver.solve(nlp, &start, warm_from.as_ref().map(warm))?;
+    budget.spend(&solution);
     earlier.extend(warm_from);
     // Locally infeasible constraints stay so with another Hessian model:
     // the polish is for an endgame that did not converge.
@@ -116,6 +168,10 @@ pub fn solve(
     {
         return Ok(DirconSolve { solution, earlier });
     }
+    if budget.exhausted() {
+        return Ok(DirconSolve { solution, earlier });
+    }
+    solver.update_settings(budget.left(&settings))?;
     let adaptive = nlp.curvature;
     nlp.curvature = Curvature::BlockProjected;
     let polished = solver.solve(nlp, &solution.z, Some(warm(&solution)));
