@@ -11,9 +11,11 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("dircon: error: {e:#}");
+            cli::console::print_err(format_args!("dircon: error: {e:#}\n"));
             if let cli::Failure::Internal(_) = e {
-                eprintln!("This is a bug; please report it with the command line and input files.");
+                cli::console::print_err(
+                    "This is a bug; please report it with the command line and input files.\n",
+                );
             }
             ExitCode::from(e.code())
         }

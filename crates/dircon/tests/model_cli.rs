@@ -129,3 +129,18 @@ fn a_reader_that_has_gone_is_no_failure() {
         assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }
+
+/// `dircon model bad.urdf 2>&1 | head -0`: standard error a pipe that
+/// nobody reads. The error has no reader, and the exit code still says
+/// bad input (the `eprintln!` of before panicked with exit 101).
+#[test]
+fn an_error_with_no_reader_still_exits_2() {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_dircon"))
+        .args(["model", "/nonexistent/robot.urdf"])
+        .stderr(writer)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{:?}", out.status);
+}

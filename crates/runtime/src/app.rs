@@ -15,7 +15,7 @@ use thiserror::Error;
 
 use crate::cli::{Cli, Cmd, RunArgs};
 use crate::config::{PERIOD_NS, Settings, SettingsError};
-use crate::console::{self, say};
+use crate::console::{self, complain, say};
 use crate::engine::{Engine, RunResult, exit};
 use crate::log::writer::{self, LogError, RunInfo};
 use crate::log::{Event, EventRecord, LogSender, Record};
@@ -67,7 +67,7 @@ pub struct Prepared {
 
 pub fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
-        eprintln!(
+        complain!(
             "runtime: internal error (a bug): {info}\nPlease report it with the command line, \
              its output and the run's log file."
         );
@@ -86,13 +86,13 @@ fn report_main(file: &Path, json: bool) -> u8 {
         Ok(r) if json => match serde_json::to_string_pretty(&r) {
             Ok(s) => printed(console::write(format_args!("{s}\n"))),
             Err(e) => {
-                eprintln!("runtime: error: {e}");
+                complain!("runtime: error: {e}");
                 exit::INTERNAL
             }
         },
         Ok(r) => printed(console::write(format_args!("{r}"))),
         Err(e) => {
-            eprintln!("runtime: error: {e}");
+            complain!("runtime: error: {e}");
             exit::BAD_INPUT
         }
     }
@@ -105,7 +105,7 @@ fn printed(written: std::io::Result<()>) -> u8 {
     match written {
         Ok(()) => exit::OK,
         Err(e) => {
-            eprintln!("runtime: error: cannot write to standard output: {e}");
+            complain!("runtime: error: cannot write to standard output: {e}");
             exit::BAD_INPUT
         }
     }
@@ -125,7 +125,7 @@ fn recover_main(input: &Path, output: &Path) -> u8 {
             exit::OK
         }
         Err(e) => {
-            eprintln!("runtime: error: {e}");
+            complain!("runtime: error: {e}");
             exit::BAD_INPUT
         }
     }
@@ -135,12 +135,12 @@ fn run_main(args: &RunArgs) -> u8 {
     let prepared = match prepare(args) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("runtime: error: {e}");
+            complain!("runtime: error: {e}");
             return exit::BAD_INPUT;
         }
     };
     for w in &prepared.warnings {
-        eprintln!("runtime: warning: {w}");
+        complain!("runtime: warning: {w}");
     }
     // Block the stop signals before any thread exists: every thread
     // inherits the mask, and only the signal thread takes them.
@@ -148,7 +148,7 @@ fn run_main(args: &RunArgs) -> u8 {
     stop_signals.add(Signal::SIGINT);
     stop_signals.add(Signal::SIGTERM);
     if let Err(e) = stop_signals.thread_block() {
-        eprintln!("runtime: error: cannot block signals: {e}");
+        complain!("runtime: error: cannot block signals: {e}");
         return exit::INTERNAL;
     }
     let result = match &args.iface {
@@ -168,7 +168,7 @@ fn run_main(args: &RunArgs) -> u8 {
     match result {
         Ok(r) => r.exit_code(),
         Err(e) => {
-            eprintln!("runtime: error: {e}");
+            complain!("runtime: error: {e}");
             exit::BAD_INPUT
         }
     }
@@ -270,7 +270,7 @@ fn execute<B: Bus>(
         std::thread::spawn(move || {
             while let Ok(sig) = stop_signals.wait() {
                 let n = signals.fetch_add(1, Ordering::SeqCst) + 1;
-                eprintln!(
+                complain!(
                     "runtime: {sig:?}: {}",
                     if n == 1 {
                         "standing down safely (again to damp and stop at once)"
@@ -285,7 +285,7 @@ fn execute<B: Bus>(
     // signal thread exist already and keep normal scheduling.
     let rt = rt::setup(args.rt_priority, !args.no_mlock);
     for n in rt.notes() {
-        eprintln!("runtime: {n}");
+        complain!("runtime: {n}");
         note(&mut log, n);
     }
     for w in &p.warnings {
@@ -321,7 +321,7 @@ fn execute<B: Bus>(
             s.messages,
             result.dropped_log_records
         ),
-        Err(e) => eprintln!("runtime: error: the log is incomplete: {e}"),
+        Err(e) => complain!("runtime: error: the log is incomplete: {e}"),
     }
     Ok(result)
 }

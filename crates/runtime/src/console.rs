@@ -1,4 +1,4 @@
-//! Lines for the console, on standard output.
+//! Lines for the console, on standard output and standard error.
 //!
 //! `println!` panics when standard output is a pipe whose reader has gone
 //! (`runtime report run.mcap | head`); the runtime then reported an
@@ -27,3 +27,22 @@ macro_rules! say {
     }};
 }
 pub(crate) use say;
+
+/// A line for standard error (errors, warnings, the signal thread's
+/// notices), written as far as it can be: `eprintln!` panics when standard
+/// error is a pipe whose reader has gone (`runtime ... 2>&1 | tee`, the
+/// `tee` killed), and a panic in the signal thread, or in the panic hook,
+/// aborted the whole process in the middle of a run. Standard error is the
+/// last resort, so a line it cannot take is dropped.
+pub fn write_err(text: fmt::Arguments<'_>) {
+    let mut err = io::stderr().lock();
+    let _ = err.write_fmt(text).and_then(|()| err.flush());
+}
+
+/// `eprintln!` through [`write_err`].
+macro_rules! complain {
+    ($($arg:tt)*) => {
+        $crate::console::write_err(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+pub(crate) use complain;

@@ -253,16 +253,18 @@ fn a_dry_run_completes_and_its_log_reports() {
     );
 }
 
+/// A pipe whose reader has gone.
+fn gone() -> Stdio {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    Stdio::from(writer)
+}
+
 /// Standard output a pipe whose reader has gone (`runtime ... | head`):
 /// the run completes and the report is written as far as anyone reads it,
 /// neither of them a panic reported as an internal error.
 #[test]
 fn a_reader_that_has_gone_is_no_error() {
-    let gone = || {
-        let (reader, writer) = std::io::pipe().expect("a pipe");
-        drop(reader);
-        Stdio::from(writer)
-    };
     let (dir, traj, cfg) = inputs("gone");
     let log = dir.join("run.mcap");
     let o = bin()
@@ -282,6 +284,40 @@ fn a_reader_that_has_gone_is_no_error() {
         assert_eq!(r.status.code(), Some(0), "{args:?}: {err}");
         assert!(!err.contains("internal error"), "{args:?}: {err}");
     }
+}
+
+/// Standard error a pipe whose reader has gone (`runtime ... 2>&1 | tee`,
+/// the `tee` killed): bad input is still refused with exit 2, and a run
+/// interrupted by SIGINT still stands down and exits 130. With
+/// `eprintln!` the first panicked, and the second's signal thread
+/// panicked in the middle of the run, and the panic hook with it, which
+/// aborted the process.
+#[test]
+fn a_standard_error_that_has_gone_is_no_panic() {
+    let (dir, traj, cfg) = inputs("stderr-gone");
+    let o = bin()
+        .args(["--dry-run", "--trajectory", s(&dir.join("none.csv"))])
+        .args(["--config", s(&cfg)])
+        .stderr(gone())
+        .output()
+        .expect("run the runtime binary");
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    let log = dir.join("run.mcap");
+    let child = bin()
+        .args(["--dry-run", "--trajectory", s(&traj), "--config", s(&cfg)])
+        .args(["--log", s(&log)])
+        .args(quick_args(20))
+        .stdout(Stdio::piped())
+        .stderr(gone())
+        .spawn()
+        .expect("start a dry run");
+    std::thread::sleep(Duration::from_millis(1500));
+    kill(Pid::from_raw(child.id() as i32), Signal::SIGINT).expect("SIGINT");
+    let o = wait(child, Duration::from_secs(30));
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+    let l = read_log(&log).unwrap();
+    let r = runtime::report::report(&l);
+    assert_eq!(r.outcome.as_deref(), Some("interrupted"));
 }
 
 #[test]

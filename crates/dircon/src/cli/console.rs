@@ -1,4 +1,4 @@
-//! Text for the console, on standard output.
+//! Text for the console, on standard output and standard error.
 //!
 //! `println!` panics when standard output is a pipe whose reader has gone
 //! (`dircon plan | head`). Here such a reader is no error: every command
@@ -29,3 +29,13 @@ macro_rules! outln {
     };
 }
 pub(crate) use outln;
+
+/// Writes `text` to standard error as far as it can: it carries the
+/// error that ends the command, and `eprintln!` would panic when standard
+/// error is a pipe whose reader has gone (`dircon plan 2>&1 | head -1`),
+/// turning the command's own exit code into 101. Standard error is the
+/// last resort, so what it cannot take is dropped.
+pub fn print_err(text: impl Display) {
+    let mut err = io::stderr().lock();
+    let _ = write!(err, "{text}").and_then(|()| err.flush());
+}

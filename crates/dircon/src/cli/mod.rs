@@ -1,7 +1,7 @@
 //! Subcommands and the mapping of failures to exit codes.
 
 mod compare;
-mod console;
+pub mod console;
 mod model;
 mod plan;
 mod progress;
