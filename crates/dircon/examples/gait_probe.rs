@@ -166,6 +166,7 @@ fn main() {
             Verbosity::Iterations
         },
         max_iter: 150,
+        least_squares_multipliers: false, // as `dircon plan`
         ..SqpSettings::default()
     };
     let number = |name: &str| std::env::var(name).ok().map(|v| v.parse().unwrap());

@@ -99,10 +99,17 @@ pub fn plan(urdf: &str, options: &PlanOptions) -> Result<PlannedGait, PlanError>
         problem.perturb(&mut z0, seed, SEED_SCALE);
     }
     let mut nlp = DirconNlp::new(problem);
+    // No least-squares initial multipliers: at the walking guess both feet's
+    // heel and toe rows are nearly dependent, and the estimate is always
+    // far over the solver's cap (1.1e4 on the default gait, 1.0e4 on the
+    // baseline, 2.9e4 on seed 1; every one of seeds 1-20 over it), so it
+    // was discarded for zeros after a factorisation and a solve of the
+    // KKT system (13-14 ms of each solve, measured 2026-12-19).
     let settings = SqpSettings {
         verbosity: options.verbosity,
         max_iter: options.max_iter,
         time_limit: options.time_limit,
+        least_squares_multipliers: false,
         ..SqpSettings::default()
     };
     let started = Instant::now();
