@@ -19,14 +19,15 @@
 //! polish.
 //!
 //! The iteration and time limits of the settings hold for the whole solve,
-//! all stages together: each stage gets what the earlier ones left, and a
-//! stage with nothing left does not run (a user's `--time-limit 60` used
-//! to allow a minute for the main stage and another for the polish).
+//! all stages together: each stage gets what the earlier ones left, and
+//! the polish does not run when nothing is left (a user's `--time-limit
+//! 60` used to allow a minute for the main stage and another for the
+//! polish).
+
+use std::time::Instant;
 
 use super::curvature::Curvature;
 use super::nlp::DirconNlp;
-use std::time::Instant;
-
 use crate::sqp::{SqpError, SqpSettings, SqpSolution, SqpSolver, SqpStatus, Timings, WarmStart};
 
 /// What [`solve`] did.
