@@ -1,7 +1,7 @@
 //! Subcommands and the mapping of failures to exit codes.
 
 mod compare;
-pub mod console;
+pub(crate) mod console;
 mod model;
 mod plan;
 mod progress;

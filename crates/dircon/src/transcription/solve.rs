@@ -162,14 +162,12 @@ pub fn solve(
     budget.spend(&solution);
     earlier.extend(warm_from);
     // Locally infeasible constraints stay so with another Hessian model:
-    // the polish is for an endgame that did not converge.
+    // the polish is for an endgame that did not converge, within the limits.
     if solution.status.is_converged()
         || solution.status == SqpStatus::LocalInfeasibility
         || !matches!(nlp.curvature, Curvature::Adaptive { .. })
+        || budget.exhausted()
     {
-        return Ok(DirconSolve { solution, earlier });
-    }
-    if budget.exhausted() {
         return Ok(DirconSolve { solution, earlier });
     }
     solver.update_settings(budget.left(&settings))?;
