@@ -266,6 +266,26 @@ fn the_iteration_limit_holds_for_the_whole_solve() {
 }
 
 #[test]
+fn the_first_shortcut_step_starts_from_the_qp_steps_shift() {
+    // The default gait's first step is Clarabel's, on a Hessian shifted by
+    // `delta I`; the shortcut's first step then needs a shift too. Started
+    // from the QP's, it factors once; started from zero it factored four
+    // times (0, 1e-4, 1e-2, then the QP's 1).
+    use dircon::sqp::StepSource;
+    let p = planned(GaitKind::Symmetric);
+    let history: Vec<_> = p.result.stages().flat_map(|s| &s.history).collect();
+    let qp = history
+        .iter()
+        .position(|r| r.source == StepSource::Qp)
+        .expect("a Clarabel step");
+    let (qp, next) = (history[qp], history[qp + 1]);
+    assert!(qp.regularization > 0.0, "{qp:?}");
+    assert_eq!(next.source, StepSource::Eqp, "{next:?}");
+    assert_eq!(next.shift_trials, 1, "{next:?}");
+    assert_eq!(next.regularization, qp.regularization);
+}
+
+#[test]
 fn a_bad_configuration_names_its_line() {
     let e = GaitConfig::from_toml("stride_m = 0.2\nbogus = 1\n").unwrap_err();
     assert!(e.contains("line 2") && e.contains("bogus"), "{e}");

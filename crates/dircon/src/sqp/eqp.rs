@@ -44,6 +44,9 @@ pub(crate) struct EqpStep {
     pub active: ActiveSet,
     pub delta: f64,
     pub corrections: usize,
+    /// Hessian shifts the step's first factorisation tried before its
+    /// matrix had the inertia `(n, m)`.
+    pub shift_trials: u32,
 }
 
 /// Why the shortcut gave up.
@@ -120,6 +123,7 @@ pub(crate) fn solve_eqp(
     let mut lin = vec![0.0; s.m];
     let mut changes = 0;
     let mut delta = delta_start;
+    let mut shift_trials = 0;
     kkt.reset_row_regularization();
     // Whether the next solve needs a full factorisation (the first does,
     // and any after the regularisation changed).
@@ -131,8 +135,12 @@ pub(crate) fn solve_eqp(
                     .update_active_set(&s.jac, &active, MAX_UPDATE_CHANGES)
                     .is_some_and(|i| (i.positive, i.negative) == kkt.expected_inertia());
             if !updated {
-                delta = factor_with_inertia(kkt, s, data, &active, reg, w, delta)
+                let trials;
+                (delta, trials) = factor_with_inertia(kkt, s, data, &active, reg, w, delta)
                     .ok_or(EqpFailure::Inertia)?;
+                if shift_trials == 0 {
+                    shift_trials = trials;
+                }
             }
             refactor = false;
             let (r, t) = targets(s, &active, data.z, data.c, data.con_lower, data.con_upper);
@@ -161,6 +169,7 @@ pub(crate) fn solve_eqp(
                 active,
                 delta,
                 corrections: round,
+                shift_trials,
             });
         }
         if changes > settings.max_changes_per_correction {
@@ -173,7 +182,8 @@ pub(crate) fn solve_eqp(
 }
 
 /// Factors `W = H + delta I` with the smallest `delta >= start` on IPOPT's
-/// sequence that gives the inertia `(n, m)`; writes `W` into `w`.  Starting
+/// sequence that gives the inertia `(n, m)`; writes `W` into `w` and
+/// returns `delta` with the number of shifts tried.  Starting
 /// from the last shift (rather than from zero every time) saves one
 /// factorisation per iteration on problems whose reduced Hessian stays
 /// singular (collocation problems with unpenalised states).
@@ -185,7 +195,7 @@ fn factor_with_inertia(
     reg: &RegularizationSettings,
     w: &mut [f64],
     start: f64,
-) -> Option<f64> {
+) -> Option<(f64, u32)> {
     let expected = kkt.expected_inertia();
     let mut delta = start;
     for attempt in 0..8 {
@@ -196,7 +206,7 @@ fn factor_with_inertia(
         if let Some(inertia) = kkt.factor(w, data.jac, &s.jac, active)
             && (inertia.positive, inertia.negative) == expected
         {
-            return Some(delta);
+            return Some((delta, attempt + 1));
         }
         delta = if delta == 0.0 {
             reg.first

@@ -59,7 +59,8 @@ impl DirconSolve {
         t
     }
 
-    fn stages(&self) -> impl Iterator<Item = &SqpSolution> {
+    /// The stages' solutions in the order they ran, the answer last.
+    pub fn stages(&self) -> impl Iterator<Item = &SqpSolution> {
         self.earlier.iter().chain(std::iter::once(&self.solution))
     }
 }

@@ -215,6 +215,7 @@ impl Run<'_> {
             kkt_factored: false,
             qp_iterations: sol.iterations,
             qp_seconds: sol.build_seconds + sol.solve_seconds,
+            shift_trials: 0,
         };
         let accepted = Accepted {
             trial,
@@ -535,6 +536,7 @@ impl Run<'_> {
             decision: acc.decision,
             qp_iterations: step.qp_iterations,
             qp_seconds: step.qp_seconds,
+            shift_trials: step.shift_trials,
             regularization: step.regularization,
             penalty: self.merit.penalty(),
         })

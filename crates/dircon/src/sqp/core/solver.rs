@@ -332,8 +332,10 @@ pub(crate) struct Run<'s> {
     /// Active set of the last subproblem (the shortcut's guess).
     pub guess: Option<ActiveSet>,
     pub residuals: KktResiduals,
-    /// Last Hessian shift of the shortcut.
-    pub eqp_delta: f64,
+    /// The Hessian shift the shortcut tries first: its own last shift,
+    /// faded, or the shift of a Clarabel step taken since (see
+    /// [`Run::compute_step`]).
+    pub eqp_shift_start: f64,
     /// Whether `hess_csc` holds the caller's convex stand-in (see
     /// [`Run::use_convex_hessian`]) rather than the Hessian.
     pub hess_convex: bool,
@@ -373,7 +375,7 @@ impl<'s> Run<'s> {
             info: SqpInfo::default(),
             guess: None,
             residuals: KktResiduals::default(),
-            eqp_delta: 0.0,
+            eqp_shift_start: 0.0,
             hess_convex: false,
             hessian_stale: true,
             restoration: None,
@@ -577,6 +579,7 @@ impl<'s> Run<'s> {
             decision: MeritDecision::None,
             qp_iterations: 0,
             qp_seconds: 0.0,
+            shift_trials: 0,
             regularization: 0.0,
             penalty: self.merit.penalty(),
         };

@@ -50,6 +50,9 @@ pub(crate) struct Step {
     pub kkt_factored: bool,
     pub qp_iterations: u32,
     pub qp_seconds: f64,
+    /// Hessian shifts the shortcut tried for its inertia (0: not a
+    /// shortcut step).
+    pub shift_trials: u32,
 }
 
 /// Which subproblems a step may come from.
@@ -142,6 +145,21 @@ impl Run<'_> {
             qp_iterations += sol.iterations;
             match sol.status {
                 QpStatus::Solved => {
+                    // A shortcut with no shift of its own yet starts from
+                    // this step's: when the QP Hessian `H + sigma J_E'J_E +
+                    // delta I` is positive definite, `H + delta I` is so
+                    // on the null space of the equality rows, and so on
+                    // the smaller one of any active set, which is the
+                    // inertia the shortcut needs (for the same `H`; the
+                    // next iterate's is near). That saves factoring the
+                    // shifts below it: on the default gait the first
+                    // shortcut step tried 0, 1e-4 and 1e-2 before this
+                    // step's 1. A shift of the shortcut's own is kept:
+                    // replacing it too took seeds 1-20 719 factorisations
+                    // of the shortcut's matrix instead of 648 (measured).
+                    if self.eqp_shift_start == 0.0 {
+                        self.eqp_shift_start = delta;
+                    }
                     let step =
                         self.step_from_qp(sol, p, delta, StepSource::Qp, qp_seconds, qp_iterations);
                     return Ok(StepOutcome::Step(step));
@@ -205,7 +223,7 @@ impl Run<'_> {
             &settings.eqp,
             &settings.regularization,
             &mut w,
-            self.eqp_delta * settings.eqp.shift_decrease,
+            self.eqp_shift_start,
         );
         let seconds = sw.stop_into(&mut self.info.linalg_time).as_secs_f64();
         let e = match result {
@@ -219,10 +237,10 @@ impl Run<'_> {
                 return None;
             }
         };
-        self.eqp_delta = if e.delta < settings.regularization.min {
+        self.eqp_shift_start = if e.delta < settings.regularization.min {
             0.0
         } else {
-            e.delta
+            e.delta * settings.eqp.shift_decrease
         };
         self.info.counters.eqp_steps += 1;
         let (gd, curvature) = self.model_terms(&e.d);
@@ -255,6 +273,7 @@ impl Run<'_> {
             kkt_factored: true,
             qp_iterations: 0,
             qp_seconds: seconds,
+            shift_trials: e.shift_trials,
         })
     }
 
@@ -339,6 +358,7 @@ impl Run<'_> {
             kkt_factored: false,
             qp_iterations,
             qp_seconds,
+            shift_trials: 0,
         }
     }
 
