@@ -132,7 +132,13 @@ impl Default for QpSettings {
 pub struct EqpSettings {
     /// Use the shortcut.
     pub enabled: bool,
-    /// Active-set corrections tried before falling back to Clarabel.
+    /// Active-set corrections tried before falling back to Clarabel. A
+    /// correction that changes few coordinates costs a solve and a small
+    /// dense update (`kkt/update.rs`), a Clarabel QP 10-25 factorisations
+    /// of a larger matrix: on seeds 1-20 of the gait 24 corrections instead
+    /// of 6 took 46 Clarabel QPs instead of 68 (767 interior-point
+    /// iterations instead of 1059) for 99 more factorisations of the
+    /// shortcut's matrix; 9, 12 and 16 were in between (measured).
     pub max_active_set_changes: usize,
     /// Rows whose change of active/inactive status is allowed per
     /// correction, beyond which the guess is abandoned (a large change means
@@ -152,7 +158,7 @@ impl Default for EqpSettings {
     fn default() -> Self {
         Self {
             enabled: true,
-            max_active_set_changes: 6,
+            max_active_set_changes: 24,
             max_changes_per_correction: usize::MAX,
             shift_decrease: 0.1,
         }
