@@ -44,8 +44,8 @@ pub(crate) struct EqpStep {
     pub active: ActiveSet,
     pub delta: f64,
     pub corrections: usize,
-    /// Hessian shifts the step's first factorisation tried before its
-    /// matrix had the inertia `(n, m)`.
+    /// Hessian shifts the step's first factorisation tried, the last the
+    /// one that gave its matrix the inertia `(n, m)`.
     pub shift_trials: u32,
 }
 

@@ -85,9 +85,9 @@ pub struct IterationRecord {
     pub qp_iterations: u32,
     /// Time spent solving subproblems for this step, seconds.
     pub qp_seconds: f64,
-    /// Hessian shifts the equality-QP shortcut factored before its KKT
-    /// matrix had the inertia of a well-posed equality QP (0: the step
-    /// is not the shortcut's).
+    /// Hessian shifts the equality-QP shortcut's first factorisation
+    /// tried, the last the one that gave its KKT matrix the inertia of a
+    /// well-posed equality QP (0: the step is not the shortcut's).
     #[serde(default)]
     pub shift_trials: u32,
     /// Hessian shift `delta` used by the step's QP.

@@ -50,7 +50,7 @@ pub(crate) struct Step {
     pub kkt_factored: bool,
     pub qp_iterations: u32,
     pub qp_seconds: f64,
-    /// Hessian shifts the shortcut tried for its inertia (0: not a
+    /// Hessian shifts the shortcut's first factorisation tried (0: not a
     /// shortcut step).
     pub shift_trials: u32,
 }
@@ -145,8 +145,8 @@ impl Run<'_> {
             qp_iterations += sol.iterations;
             match sol.status {
                 QpStatus::Solved => {
-                    // A shortcut with no shift of its own yet starts from
-                    // this step's: when the QP Hessian `H + sigma J_E'J_E +
+                    // A shortcut without a shift of its own (none yet, or
+                    // faded to zero) starts from this step's: when the QP Hessian `H + sigma J_E'J_E +
                     // delta I` is positive definite, `H + delta I` is so
                     // on the null space of the equality rows, and so on
                     // the smaller one of any active set, which is the
