@@ -333,8 +333,8 @@ pub(crate) struct Run<'s> {
     pub guess: Option<ActiveSet>,
     pub residuals: KktResiduals,
     /// The Hessian shift the shortcut tries first: its own last shift,
-    /// faded, or the shift of a Clarabel step taken since (see
-    /// [`Run::compute_step`]).
+    /// faded, or, while that is zero, the shift of the last Clarabel step
+    /// (see [`Run::compute_step`]).
     pub eqp_shift_start: f64,
     /// Whether `hess_csc` holds the caller's convex stand-in (see
     /// [`Run::use_convex_hessian`]) rather than the Hessian.
