@@ -10,6 +10,8 @@
 //!   runtime alike: the shared [`topic`]s, their [`message`] builders and
 //!   the [`writer`] that registers and writes them; [`write_plan_mcap`]
 //!   writes a plan's log.
+//! - [`Trajectory`]: the strict reader of `trajectory.csv` that the
+//!   simulator and the runtime play plans from.
 //! - [`python`]: the same logs read by Foxglove's Python reader, for
 //!   tests.
 //! - [`synthetic`]: a plausible walking gait made from scratch, for tests
@@ -25,6 +27,7 @@ pub mod robot;
 pub mod series;
 pub mod synthetic;
 pub mod topic;
+pub mod trajectory;
 pub mod writer;
 
 pub use error::{LogError, RobotError, SeriesError};
@@ -33,4 +36,5 @@ pub use plan::{PlanLog, PlanLogOptions, write_plan_mcap};
 pub use robot::{Link, Robot, Workspace};
 pub use series::GaitSeries;
 pub use topic::Topic;
+pub use trajectory::{Trajectory, TrajectoryError};
 pub use writer::McapLog;

@@ -20,7 +20,7 @@ use crate::engine::{Engine, RunResult, exit};
 use crate::log::writer::{self, LogError, RunInfo};
 use crate::log::{Event, EventRecord, LogSender, Record};
 use crate::plan::{NameMismatch, Plan};
-use crate::trajectory::{Trajectory, TrajectoryError};
+use crate::trajectory::{TrajectoryError, TrajectoryFile};
 use crate::{meta, report, rt};
 
 #[derive(Debug, Error)]
@@ -57,7 +57,7 @@ pub struct Prepared {
     pub map: BusMap,
     pub config_path: PathBuf,
     pub config_text: String,
-    pub trajectory: Trajectory,
+    pub trajectory: TrajectoryFile,
     pub plan: Plan,
     pub urdf: Option<(PathBuf, String)>,
     pub mass: Option<f64>,
@@ -190,7 +190,7 @@ pub fn prepare(a: &RunArgs) -> Result<Prepared, InputError> {
         source,
     })?;
     let map = BusMap::parse(&config_text, &a.config)?;
-    let trajectory = Trajectory::load(&a.trajectory)?;
+    let trajectory = TrajectoryFile::load(&a.trajectory)?;
     let plan = Plan::new(
         &map,
         &trajectory,
@@ -305,7 +305,7 @@ fn execute<B: Bus>(
         "runtime: {} drivers on {iface}; {} x {} samples of {}; log {}",
         p.map.joints.len(),
         p.settings.cycles,
-        p.trajectory.cycle_len(),
+        p.trajectory.cycle.cycle_len(),
         p.trajectory.path.display(),
         p.log_path.display()
     );

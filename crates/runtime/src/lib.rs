@@ -37,4 +37,4 @@ pub use config::Settings;
 pub use engine::{Engine, RunResult, exit};
 pub use plan::Plan;
 pub use sequence::{Outcome, Phase};
-pub use trajectory::Trajectory;
+pub use trajectory::TrajectoryFile;

@@ -14,7 +14,7 @@ use crate::app::Prepared;
 use crate::trajectory::{SAMPLE_PERIOD, hex};
 
 pub fn run_metadata(p: &Prepared, iface: &str) -> BTreeMap<String, String> {
-    let t = &p.trajectory;
+    let t = &p.trajectory.cycle;
     let joints: Vec<_> = p
         .map
         .joints
@@ -47,9 +47,9 @@ pub fn run_metadata(p: &Prepared, iface: &str) -> BTreeMap<String, String> {
         hex(&Sha256::digest(p.config_text.as_bytes())),
     );
     put("config", p.config_text.clone());
-    put("trajectory_path", t.path.display().to_string());
-    put("trajectory_sha256", t.sha256.clone());
-    put("trajectory_rows", t.rows.to_string());
+    put("trajectory_path", p.trajectory.path.display().to_string());
+    put("trajectory_sha256", p.trajectory.sha256.clone());
+    put("trajectory_rows", t.rows().to_string());
     put("trajectory_closed", t.closed.to_string());
     put("samples_per_cycle", t.cycle_len().to_string());
     put("cycle_time_s", format!("{}", t.cycle_time()));

@@ -5,7 +5,7 @@
 use canbus::BusMap;
 use thiserror::Error;
 
-use crate::trajectory::Trajectory;
+use crate::trajectory::TrajectoryFile;
 
 /// The trajectory's joints and the bus map's do not match.
 #[derive(Debug, Error, PartialEq)]
@@ -84,12 +84,13 @@ impl Plan {
     /// trajectory.  `trajectory`/`config` only name the files in errors.
     pub fn new(
         map: &BusMap,
-        traj: &Trajectory,
+        file: &TrajectoryFile,
         hold: &[String],
         config: &str,
     ) -> Result<Self, NameMismatch> {
+        let traj = &file.cycle;
         let mut m = Mismatch {
-            trajectory: traj.path.display().to_string(),
+            trajectory: file.path.display().to_string(),
             config: config.to_string(),
             ..Mismatch::default()
         };
@@ -210,7 +211,7 @@ mod tests {
 
     const MAP: &str = include_str!("../../../models/can.toml");
 
-    fn traj(joints: &[&str]) -> Trajectory {
+    fn traj(joints: &[&str]) -> TrajectoryFile {
         let mut head = vec!["t".to_string(), "base_x".into()];
         for j in joints {
             head.extend([format!("{j}_q"), format!("{j}_v"), format!("{j}_tau")]);
@@ -225,7 +226,7 @@ mod tests {
             r.join(",")
         };
         let text = format!("{}\n{}\n{}\n", head.join(","), row(0.0), row(0.01));
-        Trajectory::parse(&text, Path::new("traj.csv")).unwrap()
+        TrajectoryFile::parse(&text, Path::new("traj.csv")).unwrap()
     }
 
     fn map() -> BusMap {

@@ -16,7 +16,7 @@ use std::time::Instant;
 use canbus::sim::SimDriver;
 use canbus::{Bus, BusError, BusMap, Frame};
 use common::*;
-use runtime::{Engine, Outcome, Plan, Trajectory};
+use runtime::{Engine, Outcome, Plan, TrajectoryFile};
 
 thread_local! {
     static COUNTING: Cell<bool> = const { Cell::new(false) };
@@ -82,7 +82,7 @@ impl Bus for Loopback {
 }
 
 /// Allocations made by the loop's thread over a whole run of `cycles`.
-fn allocations(map: &BusMap, traj: &Trajectory, cycles: u32) -> u64 {
+fn allocations(map: &BusMap, traj: &TrajectoryFile, cycles: u32) -> u64 {
     let settings = runtime::Settings {
         cycles,
         move_time: 0.1,
@@ -123,7 +123,7 @@ fn allocations(map: &BusMap, traj: &Trajectory, cycles: u32) -> u64 {
 #[test]
 fn the_loop_allocates_nothing_per_period() {
     let map = bus_map();
-    let traj = Trajectory::parse(&gait_csv(&map), Path::new("t.csv")).unwrap();
+    let traj = TrajectoryFile::parse(&gait_csv(&map), Path::new("t.csv")).unwrap();
     let one = allocations(&map, &traj, 1);
     let three = allocations(&map, &traj, 3);
     assert_eq!(

@@ -28,7 +28,7 @@ use common::*;
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
 use runtime::read::read_log;
-use runtime::{Plan, Trajectory};
+use runtime::{Plan, TrajectoryFile};
 
 static SERIAL: Mutex<()> = Mutex::new(());
 /// Watchdog for these runs: 250 ms, so a slow emulator's late replies are
@@ -230,7 +230,7 @@ impl Runtime {
 
 fn plan() -> Plan {
     let map = bus_map();
-    let t = Trajectory::parse(&gait_csv(&map), Path::new("t.csv")).unwrap();
+    let t = TrajectoryFile::parse(&gait_csv(&map), Path::new("t.csv")).unwrap();
     Plan::new(&map, &t, &runtime::Settings::default().hold, "can.toml").unwrap()
 }
 

@@ -12,7 +12,8 @@
 //! - [`SharedRobot`] / [`JointHandle`]: the whole robot behind per-joint
 //!   driver models (canbus's simulated MIT drivers), and the [`Gantry`]
 //!   it hangs on until they are powered.
-//! - [`Trajectory`]: the CSV reader of CONVENTIONS.md.
+//! - [`Trajectory`]: the CSV reader of CONVENTIONS.md, gaitlog's (the
+//!   runtime plays plans through the same one), re-exported.
 //! - [`PhysicsModel`]: the rapier multibody built from our own
 //!   `dynamics::Model`, read and written in its coordinates.
 //!
@@ -36,7 +37,7 @@ pub mod report;
 pub mod robot;
 pub mod shared;
 pub mod track;
-pub mod trajectory;
+pub use gaitlog::trajectory;
 
 pub use config::{Gains, SimConfig};
 pub use driver::{Drive, SetPoint};

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::*;
 use crate::config::DEFAULT_HOLD;
-use crate::trajectory::Trajectory;
+use crate::trajectory::TrajectoryFile;
 
 const MAP: &str = include_str!("../../../../models/can.toml");
 const JOINTS: [&str; 6] = [
@@ -24,7 +24,7 @@ fn map() -> BusMap {
     BusMap::parse(MAP, Path::new("can.toml")).unwrap()
 }
 
-fn trajectory() -> Trajectory {
+fn trajectory() -> TrajectoryFile {
     let mut s = String::from("t,base_x");
     for j in JOINTS {
         s += &format!(",{j}_q,{j}_v,{j}_tau");
@@ -38,7 +38,7 @@ fn trajectory() -> Trajectory {
         }
         s.push('\n');
     }
-    Trajectory::parse(&s, Path::new("t.csv")).unwrap()
+    TrajectoryFile::parse(&s, Path::new("t.csv")).unwrap()
 }
 
 fn settings() -> Settings {

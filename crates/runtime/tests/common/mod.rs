@@ -44,18 +44,8 @@ pub fn bus_map() -> BusMap {
 /// acceleration plus damping, reflected through the gear), so that a run
 /// tracks well only if torque, gear ratio and direction all arrive right.
 pub fn gait_csv(map: &BusMap) -> String {
-    let mut head = vec![
-        "t",
-        "base_x",
-        "base_z",
-        "base_pitch",
-        "base_vx",
-        "base_vz",
-        "base_pitch_rate",
-    ]
-    .into_iter()
-    .map(String::from)
-    .collect::<Vec<_>>();
+    let mut head = vec!["t".to_string()];
+    head.extend(gaitlog::trajectory::BASE_COLUMNS.map(String::from));
     for j in PLANAR {
         head.extend([format!("{j}_q"), format!("{j}_v"), format!("{j}_tau")]);
     }

@@ -1,18 +1,18 @@
-//! Reading `trajectory.csv` (CONVENTIONS.md): one complete periodic gait
-//! cycle sampled at 100 Hz; a header row, `t` first; the planar base
-//! (`base_x, base_z, base_pitch, base_vx, base_vz, base_pitch_rate`); per
-//! actuated joint `J_q, J_v, J_tau`; contact forces (`..._fx`, `_fy`,
-//! `_fz`) where known.
+//! The strict reader of `trajectory.csv` (CONVENTIONS.md) that everything
+//! which plays a plan uses, the simulator and the runtime alike: one
+//! complete periodic gait cycle at 100 Hz, a header row with `t` first,
+//! `base_*` columns, `J_q, J_v, J_tau` per actuated joint, contact forces
+//! (`..._fx`, `_fy`, `_fz`) where known.
 //!
 //! Every check that can fail on a bad file happens while loading, with the
-//! line and column at fault, so that a simulation (or a robot) never starts
-//! on half a file.  The reader is independent of the physics and can be
-//! used by any crate that plays plans.
+//! line and column at fault, so that neither a simulation nor a robot
+//! starts on half a file. [`GaitSeries`](crate::GaitSeries) reads the same
+//! files for plots and logs, where any columns and time steps will do.
 
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
-/// The conventions' sample period, s.
+/// The conventions' sample period, s: the runtime's loop runs at it.
 pub const SAMPLE_PERIOD: f64 = 0.01;
 /// Times are printed with limited precision: a step within this of 10 ms
 /// is 10 ms.
@@ -29,7 +29,11 @@ pub const BASE_COLUMNS: [&str; 6] = [
     "base_vz",
     "base_pitch_rate",
 ];
+/// A joint column's suffixes, in the order of [`JointTrack`]'s fields.
+const JOINT_PARTS: [&str; 3] = ["q", "v", "tau"];
 
+/// What is wrong with a trajectory file; `origin` names the file (or the
+/// text's source) in every message.
 #[derive(Debug, Error)]
 pub enum TrajectoryError {
     #[error("cannot read trajectory {}: {source}", path.display())]
@@ -49,15 +53,18 @@ pub enum TrajectoryError {
          or a joint's _q, _v or _tau"
     )]
     UnknownColumn { origin: String, name: String },
-    #[error("{origin}: joint {joint} has no {joint}_{missing} column")]
+    #[error("{origin}: joint {joint} has a {joint}_{present} column but no {joint}_{missing}")]
     IncompleteJoint {
         origin: String,
         joint: String,
+        present: &'static str,
         missing: &'static str,
     },
     #[error("{origin}: no joint columns (J_q, J_v, J_tau)")]
     NoJoints { origin: String },
-    #[error("{origin}:{line}: {found} fields where the header has {expected}")]
+    #[error(
+        "{origin}:{line}: {found} fields where the header has {expected}: truncated or malformed row"
+    )]
     FieldCount {
         origin: String,
         line: usize,
@@ -78,12 +85,18 @@ pub enum TrajectoryError {
         column: String,
         value: f64,
     },
+    #[error(
+        "{origin}: the last line has no line end: the file looks truncated (if it is complete, \
+         end it with a newline)"
+    )]
+    NoFinalNewline { origin: String },
     #[error("{origin}: {rows} samples; a gait cycle needs at least 2")]
     TooShort { origin: String, rows: usize },
     #[error("{origin}: t starts at {t0} s; it must start at 0")]
     Start { origin: String, t0: f64 },
     #[error(
-        "{origin}:{line}: time step {dt:.6} s from the previous row; trajectories are 100 Hz (0.01 s)"
+        "{origin}:{line}: time step {dt:.6} s from the previous row; trajectories are played at \
+         100 Hz (0.01 s steps)"
     )]
     TimeStep {
         origin: String,
@@ -119,7 +132,8 @@ pub struct Trajectory {
     /// The `base_*` columns, in file order.
     pub base: Vec<(String, Vec<f64>)>,
     pub joints: Vec<JointTrack>,
-    /// The contact-force columns, in file order.
+    /// The contact-force columns, in file order (not used for control;
+    /// kept for the logs).
     pub contacts: Vec<(String, Vec<f64>)>,
     /// The last row repeats the first one period later, so it is not
     /// played twice when the cycle repeats.
@@ -127,6 +141,7 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// Reads and validates a file.
     pub fn load(path: &Path) -> Result<Self, TrajectoryError> {
         let text = std::fs::read_to_string(path).map_err(|source| TrajectoryError::Read {
             path: path.to_path_buf(),
@@ -176,6 +191,11 @@ impl Trajectory {
                 }
                 data[c].push(x);
             }
+        }
+        // Writers end every line; a file cut inside its last number would
+        // otherwise still parse.
+        if !text.ends_with('\n') {
+            return Err(TrajectoryError::NoFinalNewline { origin: o() });
         }
         let rows = data[0].len();
         if rows < 2 {
@@ -283,7 +303,6 @@ impl Layout {
                 });
             }
         }
-        const PARTS: [&str; 3] = ["_q", "_v", "_tau"];
         let mut joints: Vec<(String, [Option<usize>; 3])> = Vec::new();
         let (mut base, mut contacts) = (Vec::new(), Vec::new());
         for (i, c) in columns.iter().enumerate().skip(1) {
@@ -295,8 +314,9 @@ impl Layout {
                 contacts.push(i);
                 continue;
             }
-            let found = PARTS.iter().enumerate().find_map(|(k, s)| {
-                c.strip_suffix(s)
+            let found = JOINT_PARTS.iter().enumerate().find_map(|(k, part)| {
+                c.strip_suffix(part)
+                    .and_then(|rest| rest.strip_suffix('_'))
                     .filter(|name| !name.is_empty())
                     .map(|name| (k, name))
             });
@@ -322,11 +342,20 @@ impl Layout {
             .into_iter()
             .map(|(name, cols)| match cols {
                 [Some(q), Some(v), Some(t)] => Ok((name, [q, v, t])),
-                _ => Err(TrajectoryError::IncompleteJoint {
-                    origin: o(),
-                    missing: ["q", "v", "tau"][cols.iter().position(Option::is_none).unwrap_or(0)],
-                    joint: name,
-                }),
+                _ => {
+                    let part = |present: bool| {
+                        JOINT_PARTS[cols
+                            .iter()
+                            .position(|c| c.is_some() == present)
+                            .unwrap_or(0)]
+                    };
+                    Err(TrajectoryError::IncompleteJoint {
+                        origin: o(),
+                        present: part(true),
+                        missing: part(false),
+                        joint: name,
+                    })
+                }
             })
             .collect::<Result<_, _>>()?;
         Ok(Self {
@@ -378,4 +407,103 @@ fn check_periodic(joints: &[JointTrack], origin: &str) -> Result<(), TrajectoryE
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Trajectory, TrajectoryError> {
+        Trajectory::parse(text, "t.csv")
+    }
+
+    /// `n` rows of a walking-like cycle `period` samples long: the base
+    /// advancing at 0.25 m/s, one joint moving periodically.
+    fn cycle(n: usize, period: usize) -> String {
+        let mut s = String::from(
+            "t,base_x,base_z,base_pitch,base_vx,base_vz,base_pitch_rate,a_q,a_v,a_tau,\
+             left_heel_fx,left_heel_fz\n",
+        );
+        for i in 0..n {
+            let t = i as f64 * SAMPLE_PERIOD;
+            let q = 0.1 * (i as f64 * 2.0 * std::f64::consts::PI / period as f64).cos();
+            s += &format!("{t:.2},{:.4},0.88,0,0.25,0,0,{q:.6},0,0,0,90\n", 0.25 * t);
+        }
+        s
+    }
+
+    #[test]
+    fn an_open_cycle_loads() {
+        let t = parse(&cycle(72, 72)).unwrap();
+        assert_eq!((t.rows(), t.cycle_len(), t.closed), (72, 72, false));
+        assert_eq!(t.joints[0].name, "a");
+        let contacts: Vec<&str> = t.contacts.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(contacts, ["left_heel_fx", "left_heel_fz"]);
+        assert_eq!(t.base.len(), 6);
+        assert!((t.cycle_time() - 0.72).abs() < 1e-12);
+        // 71 steps of 2.5 mm cover 0.1775 m; the 72nd closes the cycle.
+        assert!((t.stride().unwrap() - 0.18).abs() < 1e-3);
+        assert_eq!(t.row_of(73), (1, 1));
+    }
+
+    #[test]
+    fn a_closed_cycle_does_not_play_its_last_row_twice() {
+        let t = parse(&cycle(73, 72)).unwrap();
+        assert!(t.closed);
+        assert_eq!(t.cycle_len(), 72);
+        assert!((t.stride().unwrap() - 0.18).abs() < 1e-9);
+    }
+
+    #[test]
+    fn windows_line_ends_and_blank_lines_are_fine() {
+        let text = cycle(10, 10).replace('\n', "\r\n") + "\r\n\r\n";
+        assert_eq!(parse(&text).unwrap().rows(), 10);
+    }
+
+    #[test]
+    fn bad_files_say_what_is_wrong_and_where() {
+        let e = |s: &str| parse(s).unwrap_err().to_string();
+        let cases = [
+            ("", "empty"),
+            ("x,a_q,a_v,a_tau\n0,0,0,0\n", "first column"),
+            (
+                "t,a_q,a_v\n0,0,0\n0.01,0,0\n",
+                "has a a_q column but no a_tau",
+            ),
+            ("t,a_pos\n", "\"a_pos\""),
+            ("t,_q\n", "\"_q\""),
+            ("t,a_q,a_q\n", "twice"),
+            ("t,base_x\n0,0\n", "no joint columns"),
+            ("t,a_q,a_v,a_tau\n0,0,0,0\n0.01,0,0\n", "t.csv:3: 3 fields"),
+            ("t,a_q,a_v,a_tau\n0,0,0,0\n0.01,0,0,1", "no line end"),
+            (
+                "t,a_q,a_v,a_tau\n0,0,0,0\n0.01,NaN,0,0\n",
+                "t.csv:3: column a_q is NaN",
+            ),
+            (
+                "t,a_q,a_v,a_tau\n0,0,0,0\n0.01,x,0,0\n",
+                "\"x\" is not a number",
+            ),
+            ("t,a_q,a_v,a_tau\n0,0,0,0\n", "at least 2"),
+            ("t,a_q,a_v,a_tau\n0.5,0,0,0\n0.51,0,0,0\n", "starts at 0.5"),
+            (
+                "t,a_q,a_v,a_tau\n0,0,0,0\n0.01,0,0,0\n0.03,0,0,0\n",
+                "t.csv:4: time step 0.020000",
+            ),
+            (
+                "t,a_q,a_v,a_tau\n0,0,0,0\n0.01,0.1,0,0\n0.02,0.2,0,0\n0.03,0.3,0,0\n",
+                "not periodic: a jumps by 0.3000",
+            ),
+        ];
+        for (text, want) in cases {
+            let got = e(text);
+            assert!(got.contains(want), "{text:?}: {got}");
+        }
+    }
+
+    #[test]
+    fn a_missing_file_names_its_path() {
+        let e = Trajectory::load(Path::new("/nonexistent/trajectory.csv")).unwrap_err();
+        assert!(e.to_string().contains("/nonexistent/trajectory.csv"));
+    }
 }
