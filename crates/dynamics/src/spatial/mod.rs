@@ -6,6 +6,81 @@
 //! Everything is generic over `T: RealField + Copy` so that the same code
 //! runs on `f64` and on dual numbers (forward-mode differentiation).
 
+/// The vector-space part that motions and forces share: construction
+/// from and into `[linear; angular]` 6-vectors, sums, differences,
+/// negation and scaling. What tells them apart (the cross products, the
+/// pairing `m . f`, how a placement acts) stays with each type.
+macro_rules! six_vector {
+    ($name:ident) => {
+        impl<T: $crate::spatial::Scalar> $name<T> {
+            pub fn new(linear: nalgebra::Vector3<T>, angular: nalgebra::Vector3<T>) -> Self {
+                Self { linear, angular }
+            }
+
+            pub fn zero() -> Self {
+                Self::new(nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros())
+            }
+
+            pub fn from_vector(v: &nalgebra::Vector6<T>) -> Self {
+                Self::new(v.fixed_rows::<3>(0).into(), v.fixed_rows::<3>(3).into())
+            }
+
+            pub fn to_vector(&self) -> nalgebra::Vector6<T> {
+                let (l, a) = (&self.linear, &self.angular);
+                nalgebra::Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
+            }
+        }
+
+        impl<T: $crate::spatial::Scalar> std::ops::Add for $name<T> {
+            type Output = Self;
+            #[inline]
+            fn add(self, o: Self) -> Self {
+                Self::new(self.linear + o.linear, self.angular + o.angular)
+            }
+        }
+
+        impl<T: $crate::spatial::Scalar> std::ops::AddAssign for $name<T> {
+            #[inline]
+            fn add_assign(&mut self, o: Self) {
+                self.linear += o.linear;
+                self.angular += o.angular;
+            }
+        }
+
+        impl<T: $crate::spatial::Scalar> std::ops::Sub for $name<T> {
+            type Output = Self;
+            #[inline]
+            fn sub(self, o: Self) -> Self {
+                Self::new(self.linear - o.linear, self.angular - o.angular)
+            }
+        }
+
+        impl<T: $crate::spatial::Scalar> std::ops::SubAssign for $name<T> {
+            #[inline]
+            fn sub_assign(&mut self, o: Self) {
+                self.linear -= o.linear;
+                self.angular -= o.angular;
+            }
+        }
+
+        impl<T: $crate::spatial::Scalar> std::ops::Neg for $name<T> {
+            type Output = Self;
+            #[inline]
+            fn neg(self) -> Self {
+                Self::new(-self.linear, -self.angular)
+            }
+        }
+
+        impl<T: $crate::spatial::Scalar> std::ops::Mul<T> for $name<T> {
+            type Output = Self;
+            #[inline]
+            fn mul(self, s: T) -> Self {
+                Self::new(self.linear * s, self.angular * s)
+            }
+        }
+    };
+}
+
 mod force;
 mod inertia;
 mod motion;

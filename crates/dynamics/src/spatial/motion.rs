@@ -2,8 +2,7 @@
 
 use super::small::cross3;
 use super::{Force, Scalar};
-use nalgebra::{Vector3, Vector6};
-use std::ops::{Add, AddAssign, Mul, Neg, Sub};
+use nalgebra::Vector3;
 
 /// A spatial motion vector `[linear; angular]` expressed in some frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -12,25 +11,9 @@ pub struct Motion<T> {
     pub angular: Vector3<T>,
 }
 
+six_vector!(Motion);
+
 impl<T: Scalar> Motion<T> {
-    pub fn new(linear: Vector3<T>, angular: Vector3<T>) -> Self {
-        Self { linear, angular }
-    }
-
-    pub fn zero() -> Self {
-        Self::new(Vector3::zeros(), Vector3::zeros())
-    }
-
-    pub fn from_vector(v: &Vector6<T>) -> Self {
-        Self::new(v.fixed_rows::<3>(0).into(), v.fixed_rows::<3>(3).into())
-    }
-
-    pub fn to_vector(&self) -> Vector6<T> {
-        let l = &self.linear;
-        let a = &self.angular;
-        Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
-    }
-
     /// The motion cross product `self x m` (derivative of `m` moving with `self`).
     #[inline]
     pub fn cross(&self, m: &Motion<T>) -> Motion<T> {
@@ -53,45 +36,5 @@ impl<T: Scalar> Motion<T> {
     #[inline]
     pub fn dot(&self, f: &Force<T>) -> T {
         self.linear.dot(&f.linear) + self.angular.dot(&f.angular)
-    }
-}
-
-impl<T: Scalar> Add for Motion<T> {
-    type Output = Self;
-    #[inline]
-    fn add(self, o: Self) -> Self {
-        Self::new(self.linear + o.linear, self.angular + o.angular)
-    }
-}
-
-impl<T: Scalar> AddAssign for Motion<T> {
-    #[inline]
-    fn add_assign(&mut self, o: Self) {
-        self.linear += o.linear;
-        self.angular += o.angular;
-    }
-}
-
-impl<T: Scalar> Sub for Motion<T> {
-    type Output = Self;
-    #[inline]
-    fn sub(self, o: Self) -> Self {
-        Self::new(self.linear - o.linear, self.angular - o.angular)
-    }
-}
-
-impl<T: Scalar> Neg for Motion<T> {
-    type Output = Self;
-    #[inline]
-    fn neg(self) -> Self {
-        Self::new(-self.linear, -self.angular)
-    }
-}
-
-impl<T: Scalar> Mul<T> for Motion<T> {
-    type Output = Self;
-    #[inline]
-    fn mul(self, s: T) -> Self {
-        Self::new(self.linear * s, self.angular * s)
     }
 }
