@@ -22,7 +22,7 @@
 
 use super::kkt::{KktSolution, KktSystem};
 use super::pattern::{JacobianPattern, dot, sym_upper_times};
-use super::qp::{Active, ActiveSet};
+use super::qp::{Active, ActiveSet, QpData};
 use super::settings::{EqpSettings, RegularizationSettings};
 use super::structure::ProblemStructure;
 
@@ -62,17 +62,12 @@ pub(crate) enum EqpFailure {
     Corrections { last_changes: usize },
 }
 
-/// The data of the QP at the iterate.
+/// The data of the QP at the iterate, and what the shortcut needs besides.
 pub(crate) struct EqpData<'a> {
-    pub z: &'a [f64],
-    pub grad: &'a [f64],
-    pub c: &'a [f64],
-    pub jac: &'a [f64],
-    /// Unshifted Hessian on the Hessian pattern.
-    pub hess: &'a [f64],
+    /// The QP, its Hessian the unshifted one on the Hessian pattern.
+    pub qp: QpData<'a>,
+    /// The Hessian pattern's diagonal slots (where a shift goes).
     pub hess_diag: &'a [usize],
-    pub con_lower: &'a [f64],
-    pub con_upper: &'a [f64],
     /// The iterate's constraint multipliers: the KKT solve's starting
     /// estimate (see [`KktSystem::solve`]).
     pub lambda: &'a [f64],
@@ -143,12 +138,13 @@ pub(crate) fn solve_eqp(
                 }
             }
             refactor = false;
-            let (r, t) = targets(s, &active, data.z, data.c, data.con_lower, data.con_upper);
+            let q = &data.qp;
+            let (r, t) = targets(s, &active, q.z, q.c, q.con_lower, q.con_upper);
             let sol = kkt
-                .solve(data.grad, &r, &t, &s.jac, Some(data.lambda))
+                .solve(q.grad, &r, &t, &s.jac, Some(data.lambda))
                 .ok_or(EqpFailure::Solve)?;
-            s.jac.times(data.jac, &sol.d, &mut lin);
-            if active_rows_satisfied(s, data, &active, &lin) {
+            s.jac.times(q.jac, &sol.d, &mut lin);
+            if active_rows_satisfied(s, q, &active, &lin) {
                 break sol;
             }
             if !kkt.tighten_row_regularization() {
@@ -156,7 +152,7 @@ pub(crate) fn solve_eqp(
             }
             refactor = true;
         };
-        changes = correct_active_set(s, data, &sol, &lin, &mut active);
+        changes = correct_active_set(s, &data.qp, &sol, &lin, &mut active);
         if changes == 0 {
             let KktSolution { d, y, mu } = sol;
             let mut lambda = y;
@@ -199,11 +195,11 @@ fn factor_with_inertia(
     let expected = kkt.expected_inertia();
     let mut delta = start;
     for attempt in 0..8 {
-        w.copy_from_slice(data.hess);
+        w.copy_from_slice(data.qp.hess);
         for &slot in data.hess_diag {
             w[slot] += delta;
         }
-        if let Some(inertia) = kkt.factor(w, data.jac, &s.jac, active)
+        if let Some(inertia) = kkt.factor(w, data.qp.jac, &s.jac, active)
             && (inertia.positive, inertia.negative) == expected
         {
             return Some((delta, attempt + 1));
@@ -223,7 +219,7 @@ fn factor_with_inertia(
 /// active Jacobian is rank-deficient and the targets inconsistent).
 fn active_rows_satisfied(
     s: &ProblemStructure,
-    data: &EqpData<'_>,
+    data: &QpData<'_>,
     active: &ActiveSet,
     lin: &[f64],
 ) -> bool {
@@ -242,7 +238,7 @@ fn active_rows_satisfied(
 /// number of changes (0: verified).
 fn correct_active_set(
     s: &ProblemStructure,
-    data: &EqpData<'_>,
+    data: &QpData<'_>,
     sol: &KktSolution,
     lin: &[f64],
     active: &mut ActiveSet,

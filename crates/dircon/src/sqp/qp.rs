@@ -90,7 +90,9 @@ pub(crate) struct QpData<'a> {
     pub grad: &'a [f64],
     pub c: &'a [f64],
     pub jac: &'a [f64],
-    /// Convexified Hessian values on the QP Hessian pattern (upper CSC).
+    /// Hessian values (upper CSC): for Clarabel the convexified ones on
+    /// the QP Hessian pattern, for the equality-QP shortcut the model
+    /// Hessian's on its own pattern.
     pub hess: &'a [f64],
     /// Scaled constraint bounds.
     pub con_lower: &'a [f64],

@@ -25,6 +25,7 @@ use super::super::pattern::{dot, norm_inf};
 use super::super::problem::Nlp;
 use super::super::qp::{ActiveSet, ClarabelQp, QpData, QpObjective, QpSolution, QpStatus};
 use super::super::solution::SqpStatus;
+use super::iterate::Iterate;
 use super::solver::Run;
 use super::traits::{IterationLog, MeritFunction, QpSubproblem};
 
@@ -71,6 +72,25 @@ pub(crate) enum StepOutcome {
     Step(Step),
     LocallyInfeasible,
     Failed(SqpStatus),
+}
+
+/// The QP at iterate `it` with Hessian values `hess` (on the pattern the
+/// subproblem expects), as the shortcut and Clarabel both read it.
+fn qp_data<'a>(
+    it: &'a Iterate,
+    con_lower: &'a [f64],
+    con_upper: &'a [f64],
+    hess: &'a [f64],
+) -> QpData<'a> {
+    QpData {
+        z: &it.z,
+        grad: &it.grad,
+        c: &it.c,
+        jac: &it.jac,
+        hess,
+        con_lower,
+        con_upper,
+    }
 }
 
 impl Run<'_> {
@@ -205,14 +225,8 @@ impl Run<'_> {
         let mut w = vec![0.0; self.hess_csc.len()];
         let settings = self.settings().clone();
         let data = EqpData {
-            z: &self.it.z,
-            grad: &self.it.grad,
-            c: &self.it.c,
-            jac: &self.it.jac,
-            hess: &self.hess_csc,
+            qp: qp_data(&self.it, &self.con_lower, &self.con_upper, &self.hess_csc),
             hess_diag: &self.solver.hess_pattern.diag_slot,
-            con_lower: &self.con_lower,
-            con_upper: &self.con_upper,
             lambda: &self.it.lambda,
         };
         let result = solve_eqp(
@@ -296,15 +310,7 @@ impl Run<'_> {
                 &settings,
             ));
         }
-        let data = QpData {
-            z: &self.it.z,
-            grad: &self.it.grad,
-            c: &self.it.c,
-            jac: &self.it.jac,
-            hess: p,
-            con_lower: &self.con_lower,
-            con_upper: &self.con_upper,
-        };
+        let data = qp_data(&self.it, &self.con_lower, &self.con_upper, p);
         let qp: &mut ClarabelQp = if elastic {
             match self.solver.elastic_qp.as_mut() {
                 Some(qp) => qp,
