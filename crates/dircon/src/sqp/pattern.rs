@@ -117,24 +117,36 @@ pub(crate) struct HessianPattern {
     pub diag_slot: Vec<usize>,
 }
 
+/// The first of a caller's triplets outside an `nrows x ncols` matrix, as
+/// the error that names it.
+pub(crate) fn check_in_range(
+    pattern: &'static str,
+    triplets: &[(usize, usize)],
+    nrows: usize,
+    ncols: usize,
+) -> Result<(), SqpError> {
+    match triplets.iter().position(|&(r, c)| r >= nrows || c >= ncols) {
+        Some(entry) => Err(SqpError::PatternOutOfRange {
+            pattern,
+            entry,
+            row: triplets[entry].0,
+            col: triplets[entry].1,
+            nrows,
+            ncols,
+        }),
+        None => Ok(()),
+    }
+}
+
 impl HessianPattern {
     /// From caller triplets in either triangle.
     pub fn new(n: usize, triplets: &[(usize, usize)]) -> Result<Self, SqpError> {
         let mut builder = CscBuilder::default();
-        let mut handles = Vec::with_capacity(triplets.len());
-        for (entry, &(r, c)) in triplets.iter().enumerate() {
-            if r >= n || c >= n {
-                return Err(SqpError::PatternOutOfRange {
-                    pattern: "Hessian",
-                    entry,
-                    row: r,
-                    col: c,
-                    nrows: n,
-                    ncols: n,
-                });
-            }
-            handles.push(builder.push(r.min(c), r.max(c)));
-        }
+        check_in_range("Hessian", triplets, n, n)?;
+        let handles: Vec<usize> = triplets
+            .iter()
+            .map(|&(r, c)| builder.push(r.min(c), r.max(c)))
+            .collect();
         let diag_handles: Vec<usize> = (0..n).map(|j| builder.push(j, j)).collect();
         let (csc, slots) = builder.build(n, n);
         Ok(Self {
@@ -174,22 +186,8 @@ pub(crate) struct JacobianPattern {
 
 impl JacobianPattern {
     pub fn new(m: usize, n: usize, triplets: &[(usize, usize)]) -> Result<Self, SqpError> {
-        let mut rows = Vec::with_capacity(triplets.len());
-        let mut cols = Vec::with_capacity(triplets.len());
-        for (entry, &(r, c)) in triplets.iter().enumerate() {
-            if r >= m || c >= n {
-                return Err(SqpError::PatternOutOfRange {
-                    pattern: "Jacobian",
-                    entry,
-                    row: r,
-                    col: c,
-                    nrows: m,
-                    ncols: n,
-                });
-            }
-            rows.push(r);
-            cols.push(c);
-        }
+        check_in_range("Jacobian", triplets, m, n)?;
+        let (rows, cols) = triplets.iter().copied().unzip();
         Ok(Self { m, n, rows, cols })
     }
 

@@ -2,7 +2,7 @@
 //! and checked once at the door: every later stage can trust them.
 
 use super::error::SqpError;
-use super::pattern::JacobianPattern;
+use super::pattern::{JacobianPattern, check_in_range};
 use super::problem::{BoundKind, Nlp};
 
 /// What the solver knows of a problem before evaluating anything.
@@ -39,18 +39,7 @@ impl ProblemStructure {
         let jac = JacobianPattern::new(m, n, &nlp.jacobian_structure())?;
         let hess_triplets = nlp.hessian_structure();
         if let Some(h) = &hess_triplets {
-            for (entry, &(r, c)) in h.iter().enumerate() {
-                if r >= n || c >= n {
-                    return Err(SqpError::PatternOutOfRange {
-                        pattern: "Hessian",
-                        entry,
-                        row: r,
-                        col: c,
-                        nrows: n,
-                        ncols: n,
-                    });
-                }
-            }
+            check_in_range("Hessian", h, n, n)?;
         }
         Ok(Self {
             n,

@@ -94,6 +94,19 @@ fn qp_data<'a>(
 }
 
 impl Run<'_> {
+    /// `V_lin(d)` at the current iterate.
+    fn linearized_violation(&mut self, d: &[f64]) -> f64 {
+        linearized_violation(
+            &self.s.jac,
+            &self.it.jac,
+            &self.it.c,
+            d,
+            &self.con_lower,
+            &self.con_upper,
+            &mut self.scratch_m,
+        )
+    }
+
     /// QP tolerance for the current KKT error.
     fn qp_tolerance(&self) -> f64 {
         let q = &self.settings().qp;
@@ -258,15 +271,7 @@ impl Run<'_> {
         };
         self.info.counters.eqp_steps += 1;
         let (gd, curvature) = self.model_terms(&e.d);
-        let lin_violation = linearized_violation(
-            &self.s.jac,
-            &self.it.jac,
-            &self.it.c,
-            &e.d,
-            &self.con_lower,
-            &self.con_upper,
-            &mut self.scratch_m,
-        );
+        let lin_violation = self.linearized_violation(&e.d);
         if e.corrections > 0 {
             log.message(
                 self.iteration,
@@ -341,15 +346,7 @@ impl Run<'_> {
         let (gd, curvature) = self.model_terms(&sol.d);
         let mut w = vec![0.0; self.hess_csc.len()];
         QpHessian::shifted_model(&self.solver.hess_pattern, &self.hess_csc, delta, &mut w);
-        let lin_violation = linearized_violation(
-            &self.s.jac,
-            &self.it.jac,
-            &self.it.c,
-            &sol.d,
-            &self.con_lower,
-            &self.con_upper,
-            &mut self.scratch_m,
-        );
+        let lin_violation = self.linearized_violation(&sol.d);
         Step {
             d: sol.d,
             lambda: sol.lambda,
@@ -395,15 +392,7 @@ impl Run<'_> {
         if sol.status != QpStatus::Solved {
             return Ok(None);
         }
-        let lin = linearized_violation(
-            &self.s.jac,
-            &self.it.jac,
-            &self.it.c,
-            &sol.d,
-            &self.con_lower,
-            &self.con_upper,
-            &mut self.scratch_m,
-        );
+        let lin = self.linearized_violation(&sol.d);
         Ok(Some((self.it.violation - lin, norm_inf(&sol.d), sol)))
     }
 
@@ -473,15 +462,7 @@ impl Run<'_> {
                 );
                 return Ok(StepOutcome::Failed(SqpStatus::QpFailure));
             }
-            let lin = linearized_violation(
-                &self.s.jac,
-                &self.it.jac,
-                &self.it.c,
-                &sol.d,
-                &self.con_lower,
-                &self.con_upper,
-                &mut self.scratch_m,
-            );
+            let lin = self.linearized_violation(&sol.d);
             let reduction = self.it.violation - lin;
             accepted = Some(sol);
             if reduction >= pen.steering_fraction * self.it.violation {
