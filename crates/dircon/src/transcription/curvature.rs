@@ -120,11 +120,7 @@ impl DirconNlp {
 
     /// The objective's part, first in the structure; returns its length.
     fn objective_hessian(&self, z: &[f64], obj_factor: f64, values: &mut [f64]) -> usize {
-        let no = self.problem.objective.hessian_structure().len();
-        self.problem
-            .objective
-            .hessian_values(z, obj_factor, &mut values[..no]);
-        no
+        self.problem.objective.hessian_values(z, obj_factor, values)
     }
 
     /// Whether some block's residual is outside its bounds by more than

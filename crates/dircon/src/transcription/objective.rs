@@ -99,7 +99,9 @@ impl Objective {
         out
     }
 
-    pub fn hessian_values(&self, z: &[f64], factor: f64, out: &mut [f64]) {
+    /// Writes the values of [`Self::hessian_structure`]'s entries at the
+    /// front of `out`; returns how many.
+    pub fn hessian_values(&self, z: &[f64], factor: f64, out: &mut [f64]) -> usize {
         let mut k = 0;
         for t in &self.effort {
             for &i in &t.u {
@@ -116,5 +118,6 @@ impl Objective {
                 }
             }
         }
+        k
     }
 }
