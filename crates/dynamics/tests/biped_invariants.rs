@@ -63,9 +63,7 @@ fn aba_inverts_rnea() {
         let mut data = Data::new(&model);
         let mut r = rng(2);
         for _ in 0..100 {
-            let q = random_q(&model, &mut r);
-            let v = random_vec(model.nv, 2.0, &mut r);
-            let a = random_vec(model.nv, 5.0, &mut r);
+            let (q, v, a) = random_state(&model, &mut r);
             let tau = rnea(&model, &mut data, q.as_slice(), v.as_slice(), a.as_slice())
                 .unwrap()
                 .clone();
@@ -122,6 +120,36 @@ fn assert_close(what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>) {
     );
 }
 
+/// A random configuration, velocity and acceleration (at the scales
+/// every test here uses).
+fn random_state(
+    model: &Model,
+    r: &mut rand::rngs::StdRng,
+) -> (DVector<f64>, DVector<f64>, DVector<f64>) {
+    let q = random_q(model, r);
+    let v = random_vec(model.nv, 2.0, r);
+    let a = random_vec(model.nv, 5.0, r);
+    (q, v, a)
+}
+
+/// `rnea_derivatives` at `(q, v, a)` with external forces, into `data`.
+fn analytical_derivatives(
+    model: &Model,
+    data: &mut Data<f64>,
+    (q, v, a): (&DVector<f64>, &DVector<f64>, &DVector<f64>),
+    fext: &[Force<f64>],
+) {
+    rnea_derivatives(
+        model,
+        data,
+        q.as_slice(),
+        v.as_slice(),
+        a.as_slice(),
+        Some(fext),
+    )
+    .unwrap();
+}
+
 fn random_forces(model: &Model, r: &mut rand::rngs::StdRng) -> Vec<Force<f64>> {
     (0..model.njoints())
         .map(|_| {
@@ -139,19 +167,9 @@ fn rnea_derivatives_match_finite_differences() {
         let mut fd_data = Data::new(&model);
         let mut r = rng(3);
         for _ in 0..10 {
-            let q = random_q(&model, &mut r);
-            let v = random_vec(model.nv, 2.0, &mut r);
-            let a = random_vec(model.nv, 5.0, &mut r);
+            let (q, v, a) = random_state(&model, &mut r);
             let fext = random_forces(&model, &mut r);
-            rnea_derivatives(
-                &model,
-                &mut data,
-                q.as_slice(),
-                v.as_slice(),
-                a.as_slice(),
-                Some(&fext),
-            )
-            .unwrap();
+            analytical_derivatives(&model, &mut data, (&q, &v, &a), &fext);
             let mut tau = |q: &DVector<f64>, v: &DVector<f64>, a: &DVector<f64>| {
                 rnea_with_forces(
                     &model,
@@ -192,19 +210,9 @@ fn analytical_and_dual_number_derivatives_agree() {
         let mut dd = DerivativeData::new(&model);
         let mut r = rng(8);
         for _ in 0..20 {
-            let q = random_q(&model, &mut r);
-            let v = random_vec(model.nv, 2.0, &mut r);
-            let a = random_vec(model.nv, 5.0, &mut r);
+            let (q, v, a) = random_state(&model, &mut r);
             let fext = random_forces(&model, &mut r);
-            rnea_derivatives(
-                &model,
-                &mut data,
-                q.as_slice(),
-                v.as_slice(),
-                a.as_slice(),
-                Some(&fext),
-            )
-            .unwrap();
+            analytical_derivatives(&model, &mut data, (&q, &v, &a), &fext);
             rnea_derivatives_ad(
                 &model,
                 &mut dd,
@@ -233,9 +241,7 @@ fn frame_derivatives_match_finite_differences() {
         let mut r = rng(4);
         let frame = model.frame_id("left_toe").unwrap();
         for _ in 0..10 {
-            let q = random_q(&model, &mut r);
-            let v = random_vec(model.nv, 2.0, &mut r);
-            let a = random_vec(model.nv, 5.0, &mut r);
+            let (q, v, a) = random_state(&model, &mut r);
             frame_derivatives(
                 &model,
                 &mut dd,
@@ -334,9 +340,7 @@ fn closed_form_point_derivatives_match_dual_numbers() {
         let frame = model.frame_id(name).unwrap();
         let mut pk = PointKinematics::new(&model, frame).unwrap();
         for _ in 0..10 {
-            let q = random_q(&model, &mut r);
-            let v = random_vec(model.nv, 2.0, &mut r);
-            let a = random_vec(model.nv, 5.0, &mut r);
+            let (q, v, a) = random_state(&model, &mut r);
             forward_kinematics(&model, &mut data, q.as_slice()).unwrap();
             point_kinematics(&model, &data, &mut pk, v.as_slice(), a.as_slice()).unwrap();
             frame_derivatives(
