@@ -81,7 +81,7 @@ pub struct Plan {
 
 impl Plan {
     /// Matches names; `hold` lists the joints that may be missing from the
-    /// trajectory.  `trajectory`/`config` only name the files in errors.
+    /// trajectory.  `file.path` and `config` only name the files in errors.
     pub fn new(
         map: &BusMap,
         file: &TrajectoryFile,
