@@ -11,6 +11,7 @@ use std::f64::consts::PI;
 use crate::error::SeriesError;
 use crate::modes::{Mode, Side};
 use crate::series::GaitSeries;
+use crate::trajectory::SAMPLE_PERIOD;
 
 /// The reference biped's sagittal dimensions, m: hip pitch axis below the
 /// base origin, thigh, shank, ankle to sole.
@@ -18,7 +19,6 @@ const HIP_DROP: f64 = 0.10;
 const THIGH: f64 = 0.38;
 const SHANK: f64 = 0.38;
 const SOLE: f64 = 0.06;
-const SAMPLE: f64 = 0.01;
 const G: f64 = 9.81;
 
 #[derive(Debug, Clone)]
@@ -62,8 +62,8 @@ struct Pose {
 impl SyntheticGait {
     /// The cycle at 100 Hz, closing row included, with its three modes.
     pub fn series(&self) -> Result<GaitSeries, SeriesError> {
-        let n = (self.period / SAMPLE).round() as usize;
-        let t: Vec<f64> = (0..=n).map(|k| k as f64 * SAMPLE).collect();
+        let n = (self.period / SAMPLE_PERIOD).round() as usize;
+        let t: Vec<f64> = (0..=n).map(|k| k as f64 * SAMPLE_PERIOD).collect();
         let mut columns: Vec<(String, Vec<f64>)> = Vec::new();
         let mut push = |name: String, f: &dyn Fn(f64) -> f64| {
             columns.push((name, t.iter().map(|&t| f(t)).collect()));

@@ -9,14 +9,12 @@
 //! starts on half a file. [`GaitSeries`](crate::GaitSeries) reads the same
 //! files for plots and logs, where any columns and time steps will do.
 
+use crate::series::TIME_TOLERANCE;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// The conventions' sample period, s: the runtime's loop runs at it.
 pub const SAMPLE_PERIOD: f64 = 0.01;
-/// Times are printed with limited precision: a step within this of 10 ms
-/// is 10 ms.
-const TIME_TOLERANCE: f64 = 1e-6;
 /// The last row closes the cycle (repeats the first one period later) when
 /// every joint position is within this of the first row's, rad.
 const CLOSED_TOLERANCE: f64 = 1e-4;
@@ -202,17 +200,24 @@ impl Trajectory {
             return Err(TrajectoryError::TooShort { origin: o(), rows });
         }
         check_time(&data[0], origin)?;
-        let column = |c: usize| (columns[c].clone(), data[c].clone());
+        // Every column belongs to one field (the layout checked that), so
+        // each is moved out once.
+        let mut take = |c: usize| std::mem::take(&mut data[c]);
         let joints: Vec<JointTrack> = layout
             .joints
             .iter()
             .map(|(name, [q, v, tau])| JointTrack {
                 name: name.clone(),
-                q: data[*q].clone(),
-                v: data[*v].clone(),
-                tau: data[*tau].clone(),
+                q: take(*q),
+                v: take(*v),
+                tau: take(*tau),
             })
             .collect();
+        let mut named = |cs: &[usize]| -> Vec<(String, Vec<f64>)> {
+            cs.iter().map(|&c| (columns[c].clone(), take(c))).collect()
+        };
+        let base = named(&layout.base);
+        let contacts = named(&layout.contacts);
         let closed = joints
             .iter()
             .all(|j| (j.q[rows - 1] - j.q[0]).abs() <= CLOSED_TOLERANCE);
@@ -220,10 +225,10 @@ impl Trajectory {
             check_periodic(&joints, origin)?;
         }
         Ok(Self {
-            t: data[0].clone(),
-            base: layout.base.iter().map(|&c| column(c)).collect(),
+            t: take(0),
+            base,
             joints,
-            contacts: layout.contacts.iter().map(|&c| column(c)).collect(),
+            contacts,
             closed,
         })
     }

@@ -7,12 +7,12 @@ use crate::transcription::Trajectory;
 use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+// The layout's names and period are the reader's (gaitlog), so that what
+// is written here is what the simulator and the runtime read.
+use gaitlog::trajectory::{BASE_COLUMNS, SAMPLE_PERIOD};
 
-/// The conventions' sample period, s.
-pub const SAMPLE_PERIOD: f64 = 0.01;
-
-const BASE: [&str; 3] = ["base_x", "base_z", "base_pitch"];
-const BASE_RATES: [&str; 3] = ["base_vx", "base_vz", "base_pitch_rate"];
+/// The base's positions among `BASE_COLUMNS`; its rates follow them.
+const BASE: &[&str] = BASE_COLUMNS.split_at(3).0;
 const CONTACT_POINTS: [&str; 4] = ["left_heel", "left_toe", "right_heel", "right_toe"];
 
 /// The name of each force slot of mode `m`, as `frame.axis`.
@@ -39,7 +39,7 @@ pub fn trajectory_csv(plan: &PlannedGait) -> String {
     let names = model.velocity_names();
     let actuated = &plan.gait.spec.actuated;
     let mut header = vec!["t".to_string()];
-    header.extend(BASE.iter().chain(&BASE_RATES).map(|s| s.to_string()));
+    header.extend(BASE_COLUMNS.map(String::from));
     for j in actuated {
         header.extend(["q", "v", "tau"].map(|s| format!("{j}_{s}")));
     }
