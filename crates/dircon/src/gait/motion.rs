@@ -19,11 +19,22 @@ struct FootTarget {
     height: f64,
 }
 
+/// Fraction of a leg's full length the guess stretches it to at most
+/// (the default gait's guess reaches 0.971, so this leaves it as it was).
+const REACH_MARGIN: f64 = 0.99;
+
 /// One leg's joints and contact frames.
 struct Leg {
+    /// Configuration indices of hip pitch, knee and ankle.
     joints: [usize; 3],
     heel: usize,
     toe: usize,
+    /// Joint id of the hip pitch.
+    hip: usize,
+    /// Hip to knee plus knee to ankle, in the sagittal plane.
+    reach: f64,
+    /// The ankle's offset from the heel (x, z) with the foot flat.
+    heel_to_ankle: (f64, f64),
 }
 
 /// The walking motion of a gait problem.
@@ -58,25 +69,59 @@ fn stance(x: f64) -> FootTarget {
     }
 }
 
+/// `target`, or where the leg can put the heel nearest to it. A foot
+/// target beyond the leg's reach (a stride too long for the legs) has no
+/// pose; the inverse kinematics then wandered, its poses jumped from one
+/// instant to the next, and the guess's differenced velocities and
+/// accelerations were huge (collocation rows of 5e9 on a 2 m stride, which
+/// the infeasibility report then named as the cause). Pulled to
+/// [`REACH_MARGIN`] of the leg's length toward the hip, the ankle keeps the
+/// leg bent and the guess a smooth motion whose feet miss their footholds.
+fn within_reach(leg: &Leg, hip: (f64, f64), target: FootTarget) -> FootTarget {
+    let (dx, dz) = leg.heel_to_ankle;
+    let (ax, az) = (target.heel_x + dx - hip.0, target.height + dz - hip.1);
+    let distance = ax.hypot(az);
+    let longest = REACH_MARGIN * leg.reach;
+    if distance <= longest {
+        return target;
+    }
+    let scale = longest / distance;
+    FootTarget {
+        heel_x: hip.0 + ax * scale - dx,
+        height: hip.1 + az * scale - dz,
+    }
+}
+
 impl<'a> WalkingMotion<'a> {
     pub fn new(model: &'a Model, gait: &GaitProblem, problem: &Dircon) -> Result<Self, String> {
-        let id = |name: String| {
-            model
-                .joint_id(&name)
-                .map(|j| model.joints[j].idx_q)
-                .map_err(|e| e.to_string())
-        };
+        let joint = |name: String| model.joint_id(&name).map_err(|e| e.to_string());
         let frame = |name: String| model.frame_id(&name).map_err(|e| e.to_string());
+        // Link lengths and the flat foot's geometry from the standing pose.
+        let mut data = Data::new(model);
+        forward_kinematics(model, &mut data, &gait.standing).map_err(|e| e.to_string())?;
+        let xz = |j: usize| {
+            let p = data.o_m_i[j].translation;
+            (p.x, p.z)
+        };
+        let distance = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).hypot(a.1 - b.1);
         let mut legs = Vec::new();
         for side in ["left", "right"] {
-            let mut joints = [0; 3];
-            for (slot, j) in joints.iter_mut().zip(LEG_JOINTS) {
-                *slot = id(format!("{side}_{j}"))?;
+            let mut ids = [0; 3];
+            for (slot, j) in ids.iter_mut().zip(LEG_JOINTS) {
+                *slot = joint(format!("{side}_{j}"))?;
             }
+            let heel = frame(format!("{side}_heel"))?;
+            let heel_at = frame_placement(model, &data, heel)
+                .map_err(|e| e.to_string())?
+                .translation;
+            let [hip, knee, ankle] = ids.map(xz);
             legs.push(Leg {
-                joints,
-                heel: frame(format!("{side}_heel"))?,
+                joints: ids.map(|j| model.joints[j].idx_q),
+                heel,
                 toe: frame(format!("{side}_toe"))?,
+                hip: ids[0],
+                reach: distance(hip, knee) + distance(knee, ankle),
+                heel_to_ankle: (ankle.0 - heel_at.x, ankle.1 - heel_at.z),
             });
         }
         let durations: Vec<f64> = problem
@@ -136,7 +181,17 @@ impl<'a> WalkingMotion<'a> {
         let centre = 0.5 * (self.t1 + self.t2 - self.period);
         q[0] += self.stride * (t - centre) / self.period;
         let mut data = Data::new(self.model);
-        for (leg, target) in self.legs.iter().zip(self.feet(t)) {
+        // The hips do not move with the legs' joints.
+        let hips = forward_kinematics(self.model, &mut data, &q).map(|()| {
+            self.legs
+                .each_ref()
+                .map(|leg| data.o_m_i[leg.hip].translation)
+        });
+        for (i, (leg, target)) in self.legs.iter().zip(self.feet(t)).enumerate() {
+            let target = match &hips {
+                Ok(hips) => within_reach(leg, (hips[i].x, hips[i].z), target),
+                Err(_) => target,
+            };
             self.solve_leg(&mut data, &mut q, leg, target);
         }
         q
