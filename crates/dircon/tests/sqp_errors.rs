@@ -652,3 +652,50 @@ fn the_iteration_log_follows_the_verbosity() {
         assert_eq!(sol.history[0].iter, 0);
     }
 }
+
+/// The parabola `z1 = z0^2` with `|z0| <= 1/2` and `z1 >= 1`: no common
+/// point, and every linearisation inconsistent (it asks for
+/// `(z0 + d0)^2 - d0^2 >= 1`).
+struct ParabolaOutOfBox;
+
+impl DenseProblem for ParabolaOutOfBox {
+    fn n(&self) -> usize {
+        2
+    }
+    fn m(&self) -> usize {
+        1
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![-0.5, 1.0], vec![0.5, 5.0])
+    }
+    fn constraint_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0], vec![0.0])
+    }
+    fn f<T: Scalar>(&self, x: &[T]) -> T {
+        x[0] * x[0] + x[1] * x[1]
+    }
+    fn c<T: Scalar>(&self, x: &[T]) -> Vec<T> {
+        vec![x[1] - x[0] * x[0]]
+    }
+}
+
+#[test]
+fn after_two_inconsistent_linearisations_the_elastic_qp_comes_first() {
+    let mut nlp = AdNlp::new(ParabolaOutOfBox);
+    let mut solver = SqpSolver::new(&nlp, quiet()).unwrap();
+    let sol = solver.solve(&mut nlp, &[0.1, 4.0], None).unwrap();
+    assert_eq!(
+        sol.status,
+        SqpStatus::LocalInfeasibility,
+        "{:?}",
+        sol.status
+    );
+    // The stationary point of the violation: the box's corner.
+    assert!((sol.z[0].abs() - 0.5).abs() < 1e-5 && (sol.z[1] - 1.0).abs() < 1e-9);
+    // Three elastic steps (iterations 0, 1 and the last); the Clarabel QP
+    // that would only find the linearisation inconsistent again is tried
+    // in the first two and skipped in the third (it was 3 of 3).
+    assert_eq!(sol.iterations, 2, "{:?}", sol.counters);
+    assert_eq!(sol.counters.qp_solves, 2, "{:?}", sol.counters);
+    assert_eq!(sol.counters.eqp_fallbacks, 1, "{:?}", sol.counters);
+}

@@ -104,7 +104,7 @@ pub enum SqpError {
         /// The entry of its output (0 for the objective).
         index: usize,
         /// Row/column (and names) of that entry, when it has some, e.g.
-        /// `" = (row 3 `defect[2]`, column 7)"`.
+        /// ``" = (row 3 `defect[2]`, column 7)"``.
         location: String,
         /// The value returned.
         value: f64,

@@ -27,6 +27,19 @@ use super::stagnation::WINDOW as STAGNATION_WINDOW;
 use super::step::{Step, StepMode, StepOutcome};
 use super::traits::{IterationLog, MeritFunction, ScaledProblem};
 
+/// Inconsistent linearisations in a row after which a step goes straight
+/// to the elastic QP: the usual order (the shortcut, then the Clarabel QP
+/// that finds the linearisation inconsistent, then the elastic QP) spends
+/// its first two subproblems on nothing once the linearisations keep being
+/// inconsistent, as they are all along an infeasible problem's solve. An
+/// elastic step that needs no slack resets the count. Two, not one: seeds
+/// 1, 11 and 20 of the gait begin with a single inconsistent linearisation
+/// and a consistent one after it. Measured on the gait's impossible
+/// configurations, with the same iterates: a 1 N m torque limit ends
+/// infeasible in 23 s instead of 32 s, a 2 m stride in 7.6 s instead of
+/// 12 s; the default gait, the baseline and seeds 1-20 are untouched.
+const INCONSISTENT_STREAK: usize = 2;
+
 /// An accepted trial point.
 struct Accepted {
     trial: TrialPoint,
@@ -65,7 +78,11 @@ impl Run<'_> {
             return self.restoration_step(eval, log);
         }
         let mut min_delta = 0.0;
-        let mut mode = StepMode::Any;
+        let mut mode = if self.inconsistent_streak >= INCONSISTENT_STREAK {
+            StepMode::Elastic
+        } else {
+            StepMode::Any
+        };
         for retry in 0..4 {
             let step = match self.compute_step(eval, min_delta, mode, log)? {
                 StepOutcome::Step(step) => step,
@@ -111,6 +128,12 @@ impl Run<'_> {
                 Globalization::Filter => 0.0,
             };
             if let Some(acc) = self.line_search(eval, &step, pred, log)? {
+                self.inconsistent_streak = match step.source {
+                    StepSource::ElasticQp if step.lin_violation > self.settings().tol_primal => {
+                        self.inconsistent_streak + 1
+                    }
+                    _ => 0,
+                };
                 let record = self.accept(eval, step, acc)?;
                 return Ok(Ok(record));
             }

@@ -349,6 +349,9 @@ pub(crate) struct Run<'s> {
     /// Consecutive elastic steps, and the violation when they began.
     pub elastic_streak: usize,
     pub elastic_streak_violation: f64,
+    /// Consecutive steps whose linearisation was inconsistent: elastic
+    /// steps that kept some slack.
+    pub inconsistent_streak: usize,
     pub iteration: usize,
     pub start: Instant,
     pub scratch_n: Vec<f64>,
@@ -382,6 +385,7 @@ impl<'s> Run<'s> {
             stagnation: Stagnation::default(),
             elastic_streak: 0,
             elastic_streak_violation: f64::INFINITY,
+            inconsistent_streak: 0,
             iteration: 0,
             start,
             scratch_n: vec![0.0; s.n],

@@ -15,6 +15,9 @@
 //!    that removes less than that fraction of the whole violation), and when
 //!    it is nil while the constraints are violated, the point is a
 //!    stationary point of the violation: local infeasibility.
+//!
+//! After two inconsistent linearisations in a row the step starts at 3
+//! (`StepMode::Elastic`, chosen by the line search's caller).
 
 use super::super::convexify::QpHessian;
 use super::super::eqp::{EqpData, linearized_violation, model_value, solve_eqp};
