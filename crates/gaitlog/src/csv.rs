@@ -6,63 +6,57 @@ use std::path::Path;
 
 use crate::error::SeriesError;
 use crate::series::{GaitSeries, check_times};
+use crate::table::{Table, TableFault, read_table};
 
 impl GaitSeries {
     /// Parses the conventions' CSV: a header row with `t` first, then one
     /// row of numbers per sample.  Blank lines are skipped.
     pub fn from_csv(text: &str) -> Result<Self, SeriesError> {
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty());
-        let (_, header) = lines.next().ok_or(SeriesError::Empty)?;
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        if names[0] != "t" {
-            return Err(SeriesError::FirstColumn {
-                found: names[0].to_string(),
-            });
-        }
-        let mut t = Vec::new();
-        let mut line_of_row = Vec::new();
-        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len() - 1];
-        for (line, row) in lines {
-            let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-            if fields.len() != names.len() {
-                return Err(SeriesError::FieldCount {
+        let ((), table) = read_table(
+            text,
+            |names| match names[0].as_str() {
+                "t" => Ok(()),
+                found => Err(SeriesError::FirstColumn {
+                    found: found.to_string(),
+                }),
+            },
+            |fault| match fault {
+                TableFault::Empty => SeriesError::Empty,
+                TableFault::FieldCount {
                     line,
-                    found: fields.len(),
-                    expected: names.len(),
-                });
-            }
-            for (k, (field, name)) in fields.iter().zip(&names).enumerate() {
-                let value: f64 = field.parse().map_err(|_| SeriesError::NotANumber {
+                    found,
+                    expected,
+                } => SeriesError::FieldCount {
                     line,
-                    column: name.to_string(),
-                    value: field.to_string(),
-                })?;
-                if !value.is_finite() {
-                    return Err(SeriesError::NotFinite {
-                        name: name.to_string(),
-                        row: line,
-                    });
-                }
-                match k {
-                    0 => t.push(value),
-                    _ => columns[k - 1].push(value),
-                }
-            }
-            line_of_row.push(line);
-        }
+                    found,
+                    expected,
+                },
+                TableFault::NotANumber {
+                    line,
+                    column,
+                    value,
+                } => SeriesError::NotANumber {
+                    line,
+                    column,
+                    value,
+                },
+                TableFault::NotFinite { line, column, .. } => SeriesError::NotFinite {
+                    name: column,
+                    row: line,
+                },
+            },
+        )?;
+        let Table {
+            names,
+            mut columns,
+            lines,
+        } = table;
+        let t = columns.remove(0);
         if t.len() < 2 {
             return Err(SeriesError::TooShort { rows: t.len() });
         }
-        check_times(&t, |i| line_of_row[i])?;
-        let named = names[1..]
-            .iter()
-            .map(|n| n.to_string())
-            .zip(columns)
-            .collect();
+        check_times(&t, |i| lines[i])?;
+        let named = names.into_iter().skip(1).zip(columns).collect();
         GaitSeries::from_columns(t, named)
     }
 

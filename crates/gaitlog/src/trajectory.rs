@@ -10,6 +10,7 @@
 //! files for plots and logs, where any columns and time steps will do.
 
 use crate::series::TIME_TOLERANCE;
+use crate::table::{Table, TableFault, read_table};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -151,45 +152,48 @@ impl Trajectory {
     /// Parses and validates CSV text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self, TrajectoryError> {
         let o = || origin.to_string();
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
-            .filter(|(_, l)| !l.trim().is_empty());
-        let Some((_, header)) = lines.next() else {
-            return Err(TrajectoryError::Empty { origin: o() });
-        };
-        let columns: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
-        let layout = Layout::new(&columns, origin)?;
-        let mut data: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
-        for (line, row) in lines {
-            let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-            if fields.len() != columns.len() {
-                return Err(TrajectoryError::FieldCount {
+        let (layout, table) = read_table(
+            text,
+            |names| Layout::new(names, origin),
+            |fault| match fault {
+                TableFault::Empty => TrajectoryError::Empty { origin: o() },
+                TableFault::FieldCount {
+                    line,
+                    found,
+                    expected,
+                } => TrajectoryError::FieldCount {
                     origin: o(),
                     line,
-                    found: fields.len(),
-                    expected: columns.len(),
-                });
-            }
-            for (c, f) in fields.iter().enumerate() {
-                let x: f64 = f.parse().map_err(|_| TrajectoryError::NotANumber {
+                    found,
+                    expected,
+                },
+                TableFault::NotANumber {
+                    line,
+                    column,
+                    value,
+                } => TrajectoryError::NotANumber {
                     origin: o(),
                     line,
-                    column: columns[c].clone(),
-                    value: f.to_string(),
-                })?;
-                if !x.is_finite() {
-                    return Err(TrajectoryError::NotFinite {
-                        origin: o(),
-                        line,
-                        column: columns[c].clone(),
-                        value: x,
-                    });
-                }
-                data[c].push(x);
-            }
-        }
+                    column,
+                    value,
+                },
+                TableFault::NotFinite {
+                    line,
+                    column,
+                    value,
+                } => TrajectoryError::NotFinite {
+                    origin: o(),
+                    line,
+                    column,
+                    value,
+                },
+            },
+        )?;
+        let Table {
+            names: columns,
+            columns: mut data,
+            ..
+        } = table;
         // Writers end every line; a file cut inside its last number would
         // otherwise still parse.
         if !text.ends_with('\n') {
