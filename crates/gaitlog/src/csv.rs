@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::error::SeriesError;
 use crate::series::{GaitSeries, check_times};
-use crate::table::{Table, TableFault, read_table};
+use crate::table::{Table, read_table};
 
 impl GaitSeries {
     /// Parses the conventions' CSV: a header row with `t` first, then one
@@ -20,31 +20,7 @@ impl GaitSeries {
                     found: found.to_string(),
                 }),
             },
-            |fault| match fault {
-                TableFault::Empty => SeriesError::Empty,
-                TableFault::FieldCount {
-                    line,
-                    found,
-                    expected,
-                } => SeriesError::FieldCount {
-                    line,
-                    found,
-                    expected,
-                },
-                TableFault::NotANumber {
-                    line,
-                    column,
-                    value,
-                } => SeriesError::NotANumber {
-                    line,
-                    column,
-                    value,
-                },
-                TableFault::NotFinite { line, column, .. } => SeriesError::NotFinite {
-                    name: column,
-                    row: line,
-                },
-            },
+            SeriesError::from,
         )?;
         let Table {
             names,

@@ -2,6 +2,8 @@
 //! and models are errors with the place at fault, never panics.
 
 use std::path::PathBuf;
+
+use crate::table::TableFault;
 use thiserror::Error;
 
 /// A series that cannot be read or built.  `line` is the file's line for
@@ -20,26 +22,14 @@ pub enum SeriesError {
         #[source]
         source: Box<SeriesError>,
     },
-    #[error("empty file: no header row")]
-    Empty,
+    #[error(transparent)]
+    Table(#[from] TableFault),
     #[error("the first column must be `t`, found {found:?}")]
     FirstColumn { found: String },
     #[error("column {index} of the header has no name")]
     UnnamedColumn { index: usize },
     #[error("column {name:?} appears twice")]
     DuplicateColumn { name: String },
-    #[error("line {line}: {found} fields where the header has {expected}")]
-    FieldCount {
-        line: usize,
-        found: usize,
-        expected: usize,
-    },
-    #[error("line {line}: column {column}: {value:?} is not a number")]
-    NotANumber {
-        line: usize,
-        column: String,
-        value: String,
-    },
     #[error("line {row}: column {name} is not a finite number")]
     NotFinite { name: String, row: usize },
     #[error("line {line}: time {t} does not increase")]

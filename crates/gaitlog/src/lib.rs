@@ -26,7 +26,7 @@ pub mod python;
 pub mod robot;
 pub mod series;
 pub mod synthetic;
-mod table;
+pub mod table;
 pub mod topic;
 pub mod trajectory;
 pub mod writer;

@@ -2,24 +2,29 @@
 //! then one row of finite numbers per sample, comma-separated, blank lines
 //! skipped. Both readers of the crate tokenise through here, the lenient
 //! [`GaitSeries`](crate::GaitSeries) and the strict
-//! [`Trajectory`](crate::Trajectory); each says in its own error type what
-//! a fault means for it.
+//! [`Trajectory`](crate::Trajectory). The first reports a [`TableFault`]
+//! as it is; the second in its own words, with the file's name.
+
+use thiserror::Error;
 
 /// What the tokeniser found wrong, with the file line (1-based).
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) enum TableFault {
-    /// No header row.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum TableFault {
+    #[error("empty file: no header row")]
     Empty,
+    #[error("line {line}: {found} fields where the header has {expected}")]
     FieldCount {
         line: usize,
         found: usize,
         expected: usize,
     },
+    #[error("line {line}: column {column}: {value:?} is not a number")]
     NotANumber {
         line: usize,
         column: String,
         value: String,
     },
+    #[error("line {line}: column {column} is not a finite number")]
     NotFinite {
         line: usize,
         column: String,
