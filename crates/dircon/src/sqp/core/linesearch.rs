@@ -75,6 +75,8 @@ impl Run<'_> {
             }
         }
         if self.restoration.is_some() {
+            // The steps after a restoration phase begin afresh.
+            self.inconsistent_streak = 0;
             return self.restoration_step(eval, log);
         }
         let mut min_delta = 0.0;
