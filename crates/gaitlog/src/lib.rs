@@ -12,6 +12,8 @@
 //!   writes a plan's log.
 //! - [`Trajectory`]: the strict reader of `trajectory.csv` that the
 //!   simulator and the runtime play plans from.
+//! - [`table`]: the CSV tokeniser under both readers, whose
+//!   [`TableFault`](table::TableFault)s name the line and column at fault.
 //! - [`python`]: the same logs read by Foxglove's Python reader, for
 //!   tests.
 //! - [`synthetic`]: a plausible walking gait made from scratch, for tests
