@@ -76,7 +76,8 @@ fn stance(x: f64) -> FootTarget {
 /// accelerations were huge (collocation rows of 5e9 on a 2 m stride, which
 /// the infeasibility report then named as the cause). Pulled to
 /// [`REACH_MARGIN`] of the leg's length toward the hip, the ankle keeps the
-/// leg bent and the guess a smooth motion whose feet miss their footholds.
+/// knee a little bent (16 degrees for equal links) and the guess a smooth
+/// motion whose feet miss their footholds.
 fn within_reach(leg: &Leg, hip: (f64, f64), target: FootTarget) -> FootTarget {
     let (dx, dz) = leg.heel_to_ankle;
     let (ax, az) = (target.heel_x + dx - hip.0, target.height + dz - hip.1);
