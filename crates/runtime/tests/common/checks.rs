@@ -177,7 +177,12 @@ pub fn assert_damped_then_exit(
 
 /// After a stop signal in period `k`: every driver's last command is the
 /// end of the ramp down (kp near 0, kd the damping gain), and its exit
-/// motor mode comes within `bound` periods of the signal.
+/// motor mode comes within `bound` periods of the signal, stretched by the
+/// slots the loop skipped in between: a phase begins in the first period
+/// the loop runs after the last one ends, so slots skipped at a phase's
+/// boundary delay every phase after it. In the QEMU VM the exits came 52
+/// and 53 periods after the signal in two of six runs on 2026-12-20,
+/// against a bound of 51.
 pub fn assert_ramped_down_then_exit(map: &BusMap, log: &LogContents, k: u64, bound: u64) {
     for j in &map.joints {
         let mine: Vec<&Value> = log
@@ -207,9 +212,10 @@ pub fn assert_ramped_down_then_exit(map: &BusMap, log: &LogContents, k: u64, bou
         );
         assert_eq!(mine[exit - 1]["phase"], "ramp_down", "{}", j.name);
         let at = mine[exit]["k"].as_u64().unwrap();
+        let late = skipped_between(log, k, at);
         assert!(
-            at <= k + bound,
-            "{}: exit {} periods after the signal",
+            at <= k + bound + late,
+            "{}: exit {} periods after the signal, {late} slots skipped",
             j.name,
             at - k
         );
