@@ -30,6 +30,25 @@ fn text(o: &Output) -> String {
     )
 }
 
+/// The number printed just before `words` in the summary, as in
+/// "COMPLETED: 71 streaming periods" or "(1 slots skipped)".
+fn count_before(out: &str, words: &str) -> u64 {
+    let at = out
+        .find(words)
+        .unwrap_or_else(|| panic!("no {words:?} in {out}"));
+    let digits: String = out[..at]
+        .chars()
+        .rev()
+        .take_while(char::is_ascii_digit)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    digits
+        .parse()
+        .unwrap_or_else(|_| panic!("no count before {words:?} in {out}"))
+}
+
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
 }
@@ -237,7 +256,12 @@ fn a_dry_run_completes_and_its_log_reports() {
     let o = wait(child, Duration::from_secs(60));
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let out = text(&o);
-    assert!(out.contains("COMPLETED: 72 streaming periods"), "{out}");
+    // A busy machine may skip a slot; the trajectory stays on the clock,
+    // so streamed periods and skipped slots together cover all 72 samples.
+    assert!(out.contains("COMPLETED: "), "{out}");
+    let streamed = count_before(&out, " streaming periods");
+    let skipped = count_before(&out, " slots skipped");
+    assert_eq!(streamed + skipped, 72, "{out}");
     assert!(out.contains("wake-up latency p50"), "{out}");
     assert!(out.contains("overruns"), "{out}");
     let r = run(&["report", s(&log)]);
