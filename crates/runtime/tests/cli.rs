@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+use common::checks::assert_stream_matches_plan;
 use common::*;
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
@@ -28,25 +29,6 @@ fn text(o: &Output) -> String {
         String::from_utf8_lossy(&o.stdout),
         String::from_utf8_lossy(&o.stderr)
     )
-}
-
-/// The number printed just before `words` in the summary, as in
-/// "COMPLETED: 71 streaming periods" or "(1 slots skipped)".
-fn count_before(out: &str, words: &str) -> u64 {
-    let at = out
-        .find(words)
-        .unwrap_or_else(|| panic!("no {words:?} in {out}"));
-    let digits: String = out[..at]
-        .chars()
-        .rev()
-        .take_while(char::is_ascii_digit)
-        .collect::<Vec<_>>()
-        .into_iter()
-        .rev()
-        .collect();
-    digits
-        .parse()
-        .unwrap_or_else(|_| panic!("no count before {words:?} in {out}"))
 }
 
 fn s(p: &Path) -> &str {
@@ -257,11 +239,15 @@ fn a_dry_run_completes_and_its_log_reports() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let out = text(&o);
     // A busy machine may skip a slot; the trajectory stays on the clock,
-    // so streamed periods and skipped slots together cover all 72 samples.
-    assert!(out.contains("COMPLETED: "), "{out}");
-    let streamed = count_before(&out, " streaming periods");
-    let skipped = count_before(&out, " slots skipped");
-    assert_eq!(streamed + skipped, 72, "{out}");
+    // so streamed periods and slots skipped while streaming cover all the
+    // samples (the log says which slots were skipped where).
+    let (streamed, skipped) =
+        assert_stream_matches_plan(&bus_map(), &plan(), &read_log(&log).unwrap());
+    assert_eq!(streamed + skipped, ROWS as u64, "{out}");
+    assert!(
+        out.contains(&format!("COMPLETED: {streamed} streaming periods")),
+        "{out}"
+    );
     assert!(out.contains("wake-up latency p50"), "{out}");
     assert!(out.contains("overruns"), "{out}");
     let r = run(&["report", s(&log)]);

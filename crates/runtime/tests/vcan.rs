@@ -28,7 +28,6 @@ use common::*;
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
 use runtime::read::read_log;
-use runtime::{Plan, TrajectoryFile};
 
 static SERIAL: Mutex<()> = Mutex::new(());
 /// Watchdog for these runs: 250 ms, so a slow emulator's late replies are
@@ -226,12 +225,6 @@ impl Runtime {
     fn signal(&self, s: Signal) {
         kill(Pid::from_raw(self.child.id() as i32), s).expect("signal the runtime");
     }
-}
-
-fn plan() -> Plan {
-    let map = bus_map();
-    let t = TrajectoryFile::parse(&gait_csv(&map), Path::new("t.csv")).unwrap();
-    Plan::new(&map, &t, &runtime::Settings::default().hold, "can.toml").unwrap()
 }
 
 fn last_frame_is_exit(map: &BusMap, seen: &[Seen]) {

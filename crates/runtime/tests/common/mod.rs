@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU32, Ordering};
 
 use canbus::BusMap;
+use runtime::{Plan, TrajectoryFile};
 
 /// The robot's bus map, compiled in: the VM that runs the vcan tests has
 /// the test binaries, not necessarily the source tree.
@@ -134,4 +135,11 @@ pub fn quick_args(cycles: u32) -> Vec<String> {
     ]
     .map(String::from)
     .to_vec()
+}
+
+/// The plan the runtime makes of [`gait_csv`] with the default hold.
+pub fn plan() -> Plan {
+    let map = bus_map();
+    let t = TrajectoryFile::parse(&gait_csv(&map), Path::new("t.csv")).unwrap();
+    Plan::new(&map, &t, &runtime::Settings::default().hold, "can.toml").unwrap()
 }
