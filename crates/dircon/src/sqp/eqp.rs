@@ -11,7 +11,9 @@
 //! primal-dual active-set way (add the violated rows, drop the wrong-sign
 //! ones) and tries again, a few times at most; then the caller falls back to
 //! Clarabel.  A verified answer is an exact KKT point of the QP, so the
-//! shortcut changes the cost of a step, not the step.
+//! shortcut changes the cost of a step, not the step (a row that would go
+//! in and out of the active set, duplicating active ones, is judged as
+//! well as those are met: see `Dropped`).
 //!
 //! The Hessian is used unconvexified: the KKT matrix only needs the inertia
 //! `(n, m)`, i.e. positive curvature on the null space of the active
@@ -28,6 +30,9 @@ use super::structure::ProblemStructure;
 
 /// Linearised feasibility tolerance of the check (scaled units).
 const FEAS_TOL: f64 = 1e-9;
+/// The tolerance to which the KKT solve meets the active rows, relative
+/// to [`FEAS_TOL`]: near-dependent active rows are met only this well.
+const ACTIVE_ROW_TOL: f64 = 1e3 * FEAS_TOL;
 /// Multiplier sign tolerance of the check.
 const SIGN_TOL: f64 = 1e-9;
 
@@ -123,6 +128,7 @@ pub(crate) fn solve_eqp(
     // Whether the next solve needs a full factorisation (the first does,
     // and any after the regularisation changed).
     let mut refactor = true;
+    let mut dropped = Dropped::new(s);
     for round in 0..=settings.max_active_set_changes {
         let sol = loop {
             let updated = !refactor
@@ -152,7 +158,7 @@ pub(crate) fn solve_eqp(
             }
             refactor = true;
         };
-        changes = correct_active_set(s, &data.qp, &sol, &lin, &mut active);
+        changes = correct_active_set(s, &data.qp, &sol, &lin, &mut active, &mut dropped);
         if changes == 0 {
             let KktSolution { d, y, mu } = sol;
             let mut lambda = y;
@@ -230,8 +236,42 @@ fn active_rows_satisfied(
             Active::Upper => data.con_upper[i],
             Active::Lower | Active::Equal => data.con_lower[i],
         };
-        (value - target).abs() <= 1e3 * FEAS_TOL * (1.0 + target.abs())
+        (value - target).abs() <= ACTIVE_ROW_TOL * (1.0 + target.abs())
     })
+}
+
+/// How often a correction of this solve has dropped each row and bound
+/// for a multiplier of the wrong sign.
+///
+/// A coordinate dropped a second time, and violated once inactive by no
+/// more than the active rows are met ([`ACTIVE_ROW_TOL`]), is a degenerate
+/// one, not a missed one: it duplicates active rows (on the gait, a swing
+/// foot's height limit at a knot that the state exchange or the
+/// periodicity ties to another, both active), its multiplier split among
+/// them arbitrarily, and its value theirs to within the solve's accuracy.
+/// Judged at [`FEAS_TOL`] it went in and out of the active set until the
+/// corrections ran out (seed 20 of the gait, 24 rounds). After the first
+/// drop the strict tolerance still holds: the looser one from the first
+/// drop on took the baseline gait 24 iterations instead of 18 (measured).
+struct Dropped {
+    rows: Vec<u8>,
+    vars: Vec<u8>,
+}
+
+impl Dropped {
+    fn new(s: &ProblemStructure) -> Self {
+        Self {
+            rows: vec![0; s.m],
+            vars: vec![0; s.n],
+        }
+    }
+}
+
+/// The tolerance of the feasibility at `value` of an inactive coordinate
+/// dropped `drops` times.
+fn inactive_tol(value: f64, drops: u8) -> f64 {
+    let tol = if drops >= 2 { ACTIVE_ROW_TOL } else { FEAS_TOL };
+    tol * (1.0 + value.abs())
 }
 
 /// Checks the solution as a QP solution and corrects `active`; returns the
@@ -242,20 +282,23 @@ fn correct_active_set(
     sol: &KktSolution,
     lin: &[f64],
     active: &mut ActiveSet,
+    dropped: &mut Dropped,
 ) -> usize {
     let mut changes = 0;
     for i in 0..s.m {
         let value = data.c[i] + lin[i];
         let (lo, up) = (data.con_lower[i], data.con_upper[i]);
-        let tol = FEAS_TOL * (1.0 + value.abs());
+        let tol = inactive_tol(value, dropped.rows[i]);
         match active.rows[i] {
             Active::Equal => {}
             Active::Upper if sol.y[i] < -SIGN_TOL => {
                 active.rows[i] = Active::No;
+                dropped.rows[i] = dropped.rows[i].saturating_add(1);
                 changes += 1;
             }
             Active::Lower if sol.y[i] > SIGN_TOL => {
                 active.rows[i] = Active::No;
+                dropped.rows[i] = dropped.rows[i].saturating_add(1);
                 changes += 1;
             }
             Active::No if value > up + tol => {
@@ -272,15 +315,17 @@ fn correct_active_set(
     for j in 0..s.n {
         let value = data.z[j] + sol.d[j];
         let (lo, up) = (s.var_lower[j], s.var_upper[j]);
-        let tol = FEAS_TOL * (1.0 + value.abs());
+        let tol = inactive_tol(value, dropped.vars[j]);
         match active.vars[j] {
             Active::Equal => {}
             Active::Upper if sol.mu[j] < -SIGN_TOL => {
                 active.vars[j] = Active::No;
+                dropped.vars[j] = dropped.vars[j].saturating_add(1);
                 changes += 1;
             }
             Active::Lower if sol.mu[j] > SIGN_TOL => {
                 active.vars[j] = Active::No;
+                dropped.vars[j] = dropped.vars[j].saturating_add(1);
                 changes += 1;
             }
             Active::No if value > up + tol => {
@@ -344,4 +389,95 @@ pub(crate) fn linearized_violation(
         sum += (con_lower[i] - v).max(v - con_upper[i]).max(0.0);
     }
     sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sqp::pattern::JacobianPattern;
+    use crate::sqp::problem::BoundKind;
+
+    /// One variable and two copies of the row `x <= 0.1`, as the gait's
+    /// state exchange makes of two swing-height limits.
+    fn twin_rows() -> ProblemStructure {
+        ProblemStructure {
+            n: 1,
+            m: 2,
+            var_lower: vec![f64::NEG_INFINITY],
+            var_upper: vec![f64::INFINITY],
+            con_lower: vec![f64::NEG_INFINITY; 2],
+            con_upper: vec![0.1; 2],
+            var_kind: vec![BoundKind::Free],
+            con_kind: vec![BoundKind::Upper; 2],
+            jac: JacobianPattern::new(2, 1, &[(0, 0), (1, 0)]).unwrap(),
+            hess_triplets: None,
+        }
+    }
+
+    /// Corrects `active` for the step whose row values are `value` and
+    /// multipliers `y`.
+    fn correct(
+        s: &ProblemStructure,
+        value: [f64; 2],
+        y: [f64; 2],
+        active: &mut ActiveSet,
+        dropped: &mut Dropped,
+    ) -> usize {
+        let (z, grad, jac, hess) = ([0.0], [0.0], [1.0, 1.0], [1.0]);
+        let data = QpData {
+            z: &z,
+            grad: &grad,
+            c: &[0.0, 0.0],
+            jac: &jac,
+            hess: &hess,
+            con_lower: &s.con_lower,
+            con_upper: &s.con_upper,
+        };
+        let sol = KktSolution {
+            d: vec![value[0]],
+            y: y.to_vec(),
+            mu: vec![0.0],
+        };
+        correct_active_set(s, &data, &sol, &value, active, dropped)
+    }
+
+    #[test]
+    fn a_twin_row_dropped_twice_is_judged_as_well_as_the_active_rows_are_met() {
+        let s = twin_rows();
+        let mut active = ActiveSet {
+            rows: vec![Active::Upper; 2],
+            vars: vec![Active::No],
+        };
+        let mut dropped = Dropped::new(&s);
+        // Both twins active, the multiplier split with a wrong sign on the
+        // first: it is dropped. Inactive, it sits on its twin's value,
+        // above the bound by the accuracy the active rows are met to: the
+        // strict tolerance puts it back, and the two rounds repeat.
+        let met = 0.1 - 6e-9;
+        let over = 0.1 + 1.5e-8;
+        let split = [-88.0, 379.0];
+        for _ in 0..2 {
+            assert_eq!(correct(&s, [met, met], split, &mut active, &mut dropped), 1);
+            assert_eq!(active.rows[0], Active::No);
+            if dropped.rows[0] == 1 {
+                assert_eq!(
+                    correct(&s, [over, met], [0.0, 291.0], &mut active, &mut dropped),
+                    1
+                );
+                assert_eq!(active.rows[0], Active::Upper);
+            }
+        }
+        // Dropped a second time: verified, where the rounds went on until
+        // the corrections ran out.
+        assert_eq!(
+            correct(&s, [over, met], [0.0, 291.0], &mut active, &mut dropped),
+            0
+        );
+        // A real violation still brings the row back.
+        let far = 0.1 + 1e-5;
+        assert_eq!(
+            correct(&s, [far, met], [0.0, 291.0], &mut active, &mut dropped),
+            1
+        );
+    }
 }
