@@ -33,6 +33,10 @@ static SERIAL: Mutex<()> = Mutex::new(());
 /// Watchdog for these runs: 250 ms, so a slow emulator's late replies are
 /// not taken for a dead driver (the fault tests still trip it).
 const WATCHDOG: &str = "25";
+/// Periods an enter/exit-motor-mode frame waits for its confirmation in
+/// these runs: 250 ms for the same reason (the default's 50 ms once saw a
+/// driver under the emulator confirm too late, 45 replies late in all).
+const CONFIRM: &str = "25";
 const START_TIMEOUT: Duration = Duration::from_secs(60);
 const RUN_TIMEOUT: Duration = Duration::from_secs(120);
 
@@ -168,6 +172,7 @@ fn start_runtime(iface: &str, dir: &Path, cycles: u32, extra: &[&str]) -> Runtim
     let log = dir.join("run.mcap");
     let mut child = Command::new(env!("CARGO_BIN_EXE_runtime"))
         .args(["--iface", iface, "--watchdog-periods", WATCHDOG])
+        .args(["--confirm-periods", CONFIRM])
         .args([
             "--trajectory",
             traj.to_str().unwrap(),
