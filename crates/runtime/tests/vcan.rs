@@ -34,8 +34,8 @@ static SERIAL: Mutex<()> = Mutex::new(());
 /// not taken for a dead driver (the fault tests still trip it).
 const WATCHDOG: &str = "25";
 /// Periods an enter/exit-motor-mode frame waits for its confirmation in
-/// these runs: 250 ms for the same reason (the default's 50 ms once saw a
-/// driver under the emulator confirm too late, 45 replies late in all).
+/// these runs: 250 ms for the same reason (with the default's 50 ms, a
+/// driver under the emulator once confirmed entering too late).
 const CONFIRM: &str = "25";
 const START_TIMEOUT: Duration = Duration::from_secs(60);
 const RUN_TIMEOUT: Duration = Duration::from_secs(120);
