@@ -287,59 +287,42 @@ fn correct_active_set(
     let mut changes = 0;
     for i in 0..s.m {
         let value = data.c[i] + lin[i];
-        let (lo, up) = (data.con_lower[i], data.con_upper[i]);
-        let tol = inactive_tol(value, dropped.rows[i]);
-        match active.rows[i] {
-            Active::Equal => {}
-            Active::Upper if sol.y[i] < -SIGN_TOL => {
-                active.rows[i] = Active::No;
-                dropped.rows[i] = dropped.rows[i].saturating_add(1);
-                changes += 1;
-            }
-            Active::Lower if sol.y[i] > SIGN_TOL => {
-                active.rows[i] = Active::No;
-                dropped.rows[i] = dropped.rows[i].saturating_add(1);
-                changes += 1;
-            }
-            Active::No if value > up + tol => {
-                active.rows[i] = Active::Upper;
-                changes += 1;
-            }
-            Active::No if value < lo - tol => {
-                active.rows[i] = Active::Lower;
-                changes += 1;
-            }
-            _ => {}
-        }
+        let bounds = (data.con_lower[i], data.con_upper[i]);
+        let (state, drops) = (&mut active.rows[i], &mut dropped.rows[i]);
+        changes += usize::from(correct_one(state, drops, value, bounds, sol.y[i]));
     }
     for j in 0..s.n {
         let value = data.z[j] + sol.d[j];
-        let (lo, up) = (s.var_lower[j], s.var_upper[j]);
-        let tol = inactive_tol(value, dropped.vars[j]);
-        match active.vars[j] {
-            Active::Equal => {}
-            Active::Upper if sol.mu[j] < -SIGN_TOL => {
-                active.vars[j] = Active::No;
-                dropped.vars[j] = dropped.vars[j].saturating_add(1);
-                changes += 1;
-            }
-            Active::Lower if sol.mu[j] > SIGN_TOL => {
-                active.vars[j] = Active::No;
-                dropped.vars[j] = dropped.vars[j].saturating_add(1);
-                changes += 1;
-            }
-            Active::No if value > up + tol => {
-                active.vars[j] = Active::Upper;
-                changes += 1;
-            }
-            Active::No if value < lo - tol => {
-                active.vars[j] = Active::Lower;
-                changes += 1;
-            }
-            _ => {}
-        }
+        let bounds = (s.var_lower[j], s.var_upper[j]);
+        let (state, drops) = (&mut active.vars[j], &mut dropped.vars[j]);
+        changes += usize::from(correct_one(state, drops, value, bounds, sol.mu[j]));
     }
     changes
+}
+
+/// One row's or bound's check: an active one whose multiplier has the
+/// wrong sign is dropped (and counted in `drops`), an inactive one its
+/// linearisation violates is added. Returns whether `state` changed.
+fn correct_one(
+    state: &mut Active,
+    drops: &mut u8,
+    value: f64,
+    (lo, up): (f64, f64),
+    multiplier: f64,
+) -> bool {
+    let tol = inactive_tol(value, *drops);
+    let next = match *state {
+        Active::Upper if multiplier < -SIGN_TOL => Active::No,
+        Active::Lower if multiplier > SIGN_TOL => Active::No,
+        Active::No if value > up + tol => Active::Upper,
+        Active::No if value < lo - tol => Active::Lower,
+        _ => return false,
+    };
+    if next == Active::No {
+        *drops = drops.saturating_add(1);
+    }
+    *state = next;
+    true
 }
 
 /// Zeroes multipliers within the sign tolerance on the wrong side.
@@ -455,28 +438,26 @@ mod tests {
         // strict tolerance puts it back, and the two rounds repeat.
         let met = 0.1 - 6e-9;
         let over = 0.1 + 1.5e-8;
-        let split = [-88.0, 379.0];
-        for _ in 0..2 {
-            assert_eq!(correct(&s, [met, met], split, &mut active, &mut dropped), 1);
-            assert_eq!(active.rows[0], Active::No);
-            if dropped.rows[0] == 1 {
-                assert_eq!(
-                    correct(&s, [over, met], [0.0, 291.0], &mut active, &mut dropped),
-                    1
-                );
-                assert_eq!(active.rows[0], Active::Upper);
-            }
-        }
+        let (split, twin_only) = ([-88.0, 379.0], [0.0, 291.0]);
+        assert_eq!(correct(&s, [met, met], split, &mut active, &mut dropped), 1);
+        assert_eq!(active.rows[0], Active::No);
+        assert_eq!(
+            correct(&s, [over, met], twin_only, &mut active, &mut dropped),
+            1
+        );
+        assert_eq!(active.rows[0], Active::Upper);
+        assert_eq!(correct(&s, [met, met], split, &mut active, &mut dropped), 1);
+        assert_eq!(active.rows[0], Active::No);
         // Dropped a second time: verified, where the rounds went on until
         // the corrections ran out.
         assert_eq!(
-            correct(&s, [over, met], [0.0, 291.0], &mut active, &mut dropped),
+            correct(&s, [over, met], twin_only, &mut active, &mut dropped),
             0
         );
         // A real violation still brings the row back.
         let far = 0.1 + 1e-5;
         assert_eq!(
-            correct(&s, [far, met], [0.0, 291.0], &mut active, &mut dropped),
+            correct(&s, [far, met], twin_only, &mut active, &mut dropped),
             1
         );
     }
