@@ -39,6 +39,9 @@ pub struct YDims {
 }
 
 impl YDims {
+    pub fn new(nv: usize, nf: usize, ng: usize, nu: usize, ne: usize) -> Self {
+        Self { nv, nf, ng, nu, ne }
+    }
     pub fn q(&self) -> usize {
         0
     }
@@ -88,6 +91,32 @@ pub struct Block {
 }
 
 impl Block {
+    /// A block whose rows are held at zero and that reads no forces, no
+    /// contact rows and no inputs, at the unit row scale: what the
+    /// builders then override.
+    pub fn equality(
+        kind: BlockKind,
+        name: String,
+        row_names: Vec<String>,
+        vars: Vec<usize>,
+        dims: YDims,
+    ) -> Self {
+        let rows = row_names.len();
+        Self {
+            kind,
+            name,
+            row_names,
+            vars,
+            lower: vec![0.0; rows],
+            upper: vec![0.0; rows],
+            dims,
+            forces: Vec::new(),
+            contact_rows: Vec::new(),
+            actuated: Vec::new(),
+            h_ref: 1.0,
+        }
+    }
+
     pub fn rows(&self) -> usize {
         self.lower.len()
     }

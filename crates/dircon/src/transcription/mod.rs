@@ -4,6 +4,7 @@
 //! through `dynamics` and nothing of gaits: a gait is a [`DirconSpec`].
 
 mod blocks;
+mod build_blocks;
 mod curvature;
 mod diagnostics;
 mod error;
