@@ -39,6 +39,8 @@ pub struct YDims {
 }
 
 impl YDims {
+    /// `nv` each of `q`, `v`, `a`; `nf` forces, `ng` velocity
+    /// corrections, `nu` inputs, `ne` anchors.
     pub fn new(nv: usize, nf: usize, ng: usize, nu: usize, ne: usize) -> Self {
         Self { nv, nf, ng, nu, ne }
     }
