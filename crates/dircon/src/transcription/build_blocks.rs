@@ -14,6 +14,15 @@ fn range(start: usize, n: usize) -> Vec<usize> {
     (start..start + n).collect()
 }
 
+/// A knot's `q`, `v` and `a`, in that order: how every block that reads a
+/// knot's state begins its variables.
+fn state_vars(kv: &KnotVars, nv: usize) -> Vec<usize> {
+    let mut vars = range(kv.q, nv);
+    vars.extend(range(kv.v, nv));
+    vars.extend(range(kv.a, nv));
+    vars
+}
+
 /// What a mode's contacts give its blocks: the force components and the
 /// contact rows with their anchors.
 struct ModeContacts {
@@ -170,9 +179,7 @@ impl Dircon {
         actuated: &[usize],
     ) -> Block {
         let (nv, nu, nf) = (self.layout.nv, self.layout.nu, contacts.nf());
-        let mut vars = range(kv.q, nv);
-        vars.extend(range(kv.v, nv));
-        vars.extend(range(kv.a, nv));
+        let mut vars = state_vars(kv, nv);
         vars.extend(range(kv.lambda, nf));
         vars.extend(range(kv.u, nu));
         Block {
@@ -192,9 +199,7 @@ impl Dircon {
     /// and accelerations at a knot: z = [q, v, a, anchors].
     fn contact_block(&self, tag: &str, kv: &KnotVars, contacts: &ModeContacts) -> Block {
         let (nv, nf) = (self.layout.nv, contacts.nf());
-        let mut vars = range(kv.q, nv);
-        vars.extend(range(kv.v, nv));
-        vars.extend(range(kv.a, nv));
+        let mut vars = state_vars(kv, nv);
         vars.extend(contacts.anchor_vars.iter().copied());
         let row_names = ["position", "velocity", "acceleration"]
             .iter()
@@ -235,12 +240,8 @@ impl Dircon {
         let (k0, k1) = (&l.knots[m][i], &l.knots[m][i + 1]);
         let iv = &l.intervals[m][i];
         let tag = format!("[mode {m}][interval {i}]");
-        let mut vars = Vec::new();
-        for kv in [k0, k1] {
-            vars.extend(range(kv.q, nv));
-            vars.extend(range(kv.v, nv));
-            vars.extend(range(kv.a, nv));
-        }
+        let mut vars = state_vars(k0, nv);
+        vars.extend(state_vars(k1, nv));
         vars.extend(range(k0.u, nu));
         vars.extend(range(k1.u, nu));
         vars.extend(range(iv.lambda_bar, nf));
