@@ -55,7 +55,8 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model) {
     });
     // The planner's Hessians run these derivatives over dual numbers of
     // nine directions (`dircon::transcription::HessianDual`): one pass as
-    // its first, the first nine coordinates of q seeded, v and a plain.
+    // its first, the first nine coordinates of q seeded, v and a plain;
+    // first over num_dual's type, then over the planner's own.
     type Dual9 = num_dual::DualSVec64<9>;
     let dual_model = model.cast::<Dual9>();
     let mut dual_data = Data::new(&dual_model);
@@ -72,10 +73,30 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model) {
         .collect();
     let plain = |x: &[f64]| -> Vec<Dual9> { x.iter().map(|&x| Dual9::from_re(x)).collect() };
     let (vd, ad) = (plain(&v), plain(&a));
-    c.bench_function(&format!("{label}/rnea_derivatives_over_dual9"), |b| {
+    c.bench_function(&format!("{label}/rnea_derivatives_over_num_dual9"), |b| {
         b.iter(|| {
             rnea_derivatives(&dual_model, &mut dual_data, &qd, &vd, &ad, None).unwrap();
             black_box(dual_data.dtau_dq[(0, 0)].re)
+        })
+    });
+    // The same pass over the planner's own dual type (`dynamics::Dual`).
+    type Own9 = dynamics::Dual<9>;
+    let own_model = model.cast::<Own9>();
+    let mut own_data = Data::new(&own_model);
+    let qo: Vec<Own9> = q
+        .iter()
+        .enumerate()
+        .map(|(k, &re)| match k < 9 {
+            true => Own9::seeded(re, k),
+            false => Own9::constant(re),
+        })
+        .collect();
+    let own = |x: &[f64]| -> Vec<Own9> { x.iter().map(|&x| Own9::constant(x)).collect() };
+    let (vo, ao) = (own(&v), own(&a));
+    c.bench_function(&format!("{label}/rnea_derivatives_over_dual9"), |b| {
+        b.iter(|| {
+            rnea_derivatives(&own_model, &mut own_data, &qo, &vo, &ao, None).unwrap();
+            black_box(own_data.dtau_dq[(0, 0)].re)
         })
     });
 }

@@ -10,11 +10,13 @@
 pub mod algorithms;
 pub mod data;
 pub mod derivatives;
+pub mod dual;
 pub mod error;
 pub mod model;
 pub mod spatial;
 
 pub use algorithms::*;
 pub use data::Data;
+pub use dual::Dual;
 pub use error::{DynamicsError, Result};
 pub use model::{Frame, FrameKind, Joint, JointKind, MirrorMap, Model, RootJoint, build_model};

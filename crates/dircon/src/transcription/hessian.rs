@@ -24,8 +24,7 @@
 use super::nlp::BlockEval;
 use super::point::PointEval;
 use super::problem::{Dircon, HESSIAN_CHUNK, HessianDual};
-use nalgebra::{DMatrix, DVector, SVector};
-use num_dual::Derivative;
+use nalgebra::{DMatrix, DVector};
 
 /// One Hessian thread's evaluators: over dual numbers for the `q` seeds,
 /// over `f64` for the `v` differences.
@@ -90,17 +89,15 @@ impl Dircon {
         } else {
             seeds.iter().partition(|&&s| s < nv)
         };
-        let mut y: Vec<HessianDual> = y_re.iter().map(|&v| HessianDual::from_re(v)).collect();
-        let mut r = vec![HessianDual::from_re(0.0); block.rows()];
-        let mut jr = DMatrix::from_element(block.rows(), ny, HessianDual::from_re(0.0));
+        let mut y: Vec<HessianDual> = y_re.iter().map(|&v| HessianDual::constant(v)).collect();
+        let mut r = vec![HessianDual::constant(0.0); block.rows()];
+        let mut jr = DMatrix::from_element(block.rows(), ny, HessianDual::constant(0.0));
         for chunk in q_seeds.chunks(HESSIAN_CHUNK) {
             for (yi, &v) in y.iter_mut().zip(y_re) {
-                *yi = HessianDual::from_re(v);
+                *yi = HessianDual::constant(v);
             }
             for (k, &s) in chunk.iter().enumerate() {
-                let mut e = SVector::<f64, HESSIAN_CHUNK>::zeros();
-                e[k] = 1.0;
-                y[s] = HessianDual::new(y_re[s], Derivative::some(e));
+                y[s] = HessianDual::seeded(y_re[s], k);
             }
             if block.rows_at(&mut ws.dual, &y, &mut r, &mut jr).is_err() {
                 hy.fill(f64::NAN);
@@ -111,10 +108,9 @@ impl Dircon {
                     continue;
                 }
                 for j in 0..ny {
-                    if let Some(e) = &jr[(row, j)].eps.0 {
-                        for (k, &s) in chunk.iter().enumerate() {
-                            hy[(j, s)] += m * e[k];
-                        }
+                    let e = &jr[(row, j)].eps;
+                    for (k, &s) in chunk.iter().enumerate() {
+                        hy[(j, s)] += m * e[k];
                     }
                 }
             }

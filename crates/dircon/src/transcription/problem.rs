@@ -18,8 +18,9 @@ pub struct LinearRow {
     pub upper: f64,
 }
 
-/// The dual number of the Hessian passes: nine directions at a time.
-pub type HessianDual = num_dual::DualSVec64<9>;
+/// The dual number of the Hessian passes: nine directions at a time
+/// (`dynamics::Dual`, whose derivative part is a plain array: see there).
+pub type HessianDual = dynamics::Dual<HESSIAN_CHUNK>;
 pub const HESSIAN_CHUNK: usize = 9;
 
 /// A transcribed DIRCON problem, ready for the SQP solver.
