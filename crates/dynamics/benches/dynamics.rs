@@ -56,47 +56,55 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model) {
     // The planner's Hessians run these derivatives over dual numbers of
     // nine directions (`dircon::transcription::HessianDual`): one pass as
     // its first, the first nine coordinates of q seeded, v and a plain;
-    // first over num_dual's type, then over the planner's own.
-    type Dual9 = num_dual::DualSVec64<9>;
-    let dual_model = model.cast::<Dual9>();
+    // over num_dual's type and over the planner's own.
+    type Theirs = num_dual::DualSVec64<9>;
+    let theirs = |re: f64, k: Option<usize>| match k {
+        Some(k) => Theirs::new(
+            re,
+            num_dual::Derivative::some(nalgebra::SVector::ith(k, 1.0)),
+        ),
+        None => Theirs::from_re(re),
+    };
+    bench_dual_pass(
+        c,
+        &format!("{label}/rnea_derivatives_over_num_dual9"),
+        model,
+        theirs,
+    );
+    let own = |re: f64, k: Option<usize>| match k {
+        Some(k) => dynamics::Dual::<9>::seeded(re, k),
+        None => dynamics::Dual::<9>::constant(re),
+    };
+    bench_dual_pass(
+        c,
+        &format!("{label}/rnea_derivatives_over_dual9"),
+        model,
+        own,
+    );
+}
+
+/// One pass of the analytic derivatives over a dual type built by `make`
+/// (`Some(k)`: seeded along direction `k`; `None`: a constant).
+fn bench_dual_pass<T: dynamics::spatial::Scalar>(
+    c: &mut Criterion,
+    name: &str,
+    model: &Model,
+    make: impl Fn(f64, Option<usize>) -> T,
+) {
+    let (q, v, a) = state(model);
+    let dual_model = model.cast::<T>();
     let mut dual_data = Data::new(&dual_model);
-    let qd: Vec<Dual9> = q
+    let qd: Vec<T> = q
         .iter()
         .enumerate()
-        .map(|(k, &re)| match k < 9 {
-            true => Dual9::new(
-                re,
-                num_dual::Derivative::some(nalgebra::SVector::ith(k, 1.0)),
-            ),
-            false => Dual9::from_re(re),
-        })
+        .map(|(k, &re)| make(re, (k < 9).then_some(k)))
         .collect();
-    let plain = |x: &[f64]| -> Vec<Dual9> { x.iter().map(|&x| Dual9::from_re(x)).collect() };
-    let (vd, ad) = (plain(&v), plain(&a));
-    c.bench_function(&format!("{label}/rnea_derivatives_over_num_dual9"), |b| {
+    let vd: Vec<T> = v.iter().map(|&x| make(x, None)).collect();
+    let ad: Vec<T> = a.iter().map(|&x| make(x, None)).collect();
+    c.bench_function(name, |b| {
         b.iter(|| {
             rnea_derivatives(&dual_model, &mut dual_data, &qd, &vd, &ad, None).unwrap();
-            black_box(dual_data.dtau_dq[(0, 0)].re)
-        })
-    });
-    // The same pass over the planner's own dual type (`dynamics::Dual`).
-    type Own9 = dynamics::Dual<9>;
-    let own_model = model.cast::<Own9>();
-    let mut own_data = Data::new(&own_model);
-    let qo: Vec<Own9> = q
-        .iter()
-        .enumerate()
-        .map(|(k, &re)| match k < 9 {
-            true => Own9::seeded(re, k),
-            false => Own9::constant(re),
-        })
-        .collect();
-    let own = |x: &[f64]| -> Vec<Own9> { x.iter().map(|&x| Own9::constant(x)).collect() };
-    let (vo, ao) = (own(&v), own(&a));
-    c.bench_function(&format!("{label}/rnea_derivatives_over_dual9"), |b| {
-        b.iter(|| {
-            rnea_derivatives(&own_model, &mut own_data, &qo, &vo, &ao, None).unwrap();
-            black_box(own_data.dtau_dq[(0, 0)].re)
+            black_box(dual_data.dtau_dq[(0, 0)])
         })
     });
 }
