@@ -46,7 +46,7 @@ impl<const N: usize> Dual<N> {
         Self { re, eps: [0.0; N] }
     }
 
-    /// The input seeded along direction `k` with unit derivative.
+    /// The input seeded along direction `k` (`k < N`) with unit derivative.
     #[inline]
     pub fn seeded(re: f64, k: usize) -> Self {
         let mut eps = [0.0; N];
