@@ -75,12 +75,10 @@ impl<const N: usize> ComplexField for Dual<N> {
         self
     }
     fn sin(self) -> Self {
-        let (s, c) = self.re.sin_cos();
-        self.chain(s, c)
+        self.sin_cos().0
     }
     fn cos(self) -> Self {
-        let (s, c) = self.re.sin_cos();
-        self.chain(c, -s)
+        self.sin_cos().1
     }
     fn sin_cos(self) -> (Self, Self) {
         let (s, c) = self.re.sin_cos();
@@ -165,11 +163,10 @@ impl<const N: usize> ComplexField for Dual<N> {
     /// exact.
     fn powf(self, n: Self) -> Self {
         if n.eps.iter().all(|e| *e == 0.0) {
-            let f0 = self.re.powf(n.re);
             if n.re == 0.0 {
                 return Self::one();
             }
-            return self.chain(f0, n.re * self.re.powf(n.re - 1.0));
+            return self.chain(self.re.powf(n.re), n.re * self.re.powf(n.re - 1.0));
         }
         let mut r = (n * self.ln()).exp();
         r.re = self.re.powf(n.re);
