@@ -167,6 +167,7 @@ fn main() {
         },
         max_iter: 150,
         least_squares_multipliers: false, // as `dircon plan`
+        initial_projection_steps: 5,      // as `dircon plan`
         ..SqpSettings::default()
     };
     let number = |name: &str| std::env::var(name).ok().map(|v| v.parse().unwrap());
@@ -175,6 +176,9 @@ fn main() {
     }
     if let Some(v) = number("PROBE_MAX_CORR") {
         settings.eqp.max_active_set_changes = v as usize;
+    }
+    if let Some(v) = number("PROBE_PROJECT") {
+        settings.initial_projection_steps = v as usize;
     }
     if let Some(v) = number("PROBE_SHIFT") {
         settings.eqp.shift_decrease = v;

@@ -629,6 +629,32 @@ fn l1_merit_globalisation_solves_the_problems_too() {
     }
 }
 
+/// The projection of the start onto the equality constraints, on every
+/// problem with equality rows: the same optima, and steps taken where the
+/// start is off the equalities and a Gauss-Newton step gets nearer.
+#[test]
+fn a_start_projected_onto_the_equalities_reaches_the_same_optima() {
+    let mut projected = 0;
+    for id in [
+        6, 7, 8, 9, 14, 26, 27, 28, 39, 40, 48, 51, 52, 61, 65, 71, 77, 78, 79,
+    ] {
+        let settings = SqpSettings {
+            initial_projection_steps: 5,
+            ..SqpSettings::default()
+        };
+        let (problem, sol) = solve_with(id, settings, true);
+        let err = (sol.objective - problem.fstar).abs() / problem.fstar.abs().max(1.0);
+        assert_eq!(sol.status, SqpStatus::Converged, "HS{id} (projected start)");
+        assert!(
+            err <= 1e-6,
+            "HS{id} (projected start): f = {}",
+            sol.objective
+        );
+        projected += usize::from(sol.counters.projection_steps > 0);
+    }
+    assert!(projected >= 10, "only {projected} starts were projected");
+}
+
 /// The quasi-Newton path on a few problems.
 #[test]
 fn bfgs_solves_small_problems() {

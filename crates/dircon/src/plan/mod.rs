@@ -86,6 +86,9 @@ impl PlannedGait {
     }
 }
 
+/// Projection steps of a cold start (`SqpSettings::initial_projection_steps`).
+const PROJECTION_STEPS: usize = 5;
+
 /// Plans the gait of `options` for the biped of `urdf`.
 pub fn plan(urdf: &str, options: &PlanOptions) -> Result<PlannedGait, PlanError> {
     let model = planar_model(urdf)?;
@@ -99,6 +102,14 @@ pub fn plan(urdf: &str, options: &PlanOptions) -> Result<PlannedGait, PlanError>
         problem.perturb(&mut z0, seed, SEED_SCALE);
     }
     let mut nlp = DirconNlp::new(problem);
+    // The seeded guesses start far from the collocation and contact rows
+    // (a scaled violation of 2.7e3-3.1e3 summed over the equality rows,
+    // against 176 for the walking guess): up to five projection steps
+    // towards them took seeds 1-20 from 292 iterations to 230 and the
+    // slowest from 26 to 15, and the 1 N m configuration to its verdict in
+    // 24 iterations instead of 74; three did as well on seeds 1-20, ten
+    // no better. No step lowers the walking guess's violation, which is
+    // kept (2026-12-22, BENCHMARKS.md).
     // No least-squares initial multipliers: at the walking guess both feet's
     // heel and toe rows are nearly dependent, and the estimate is always
     // far over the solver's cap (1.1e4 on the default gait, 1.0e4 on the
@@ -110,6 +121,7 @@ pub fn plan(urdf: &str, options: &PlanOptions) -> Result<PlannedGait, PlanError>
         max_iter: options.max_iter,
         time_limit: options.time_limit,
         least_squares_multipliers: false,
+        initial_projection_steps: PROJECTION_STEPS,
         ..SqpSettings::default()
     };
     let started = Instant::now();

@@ -144,6 +144,9 @@ pub struct Counters {
     pub soc_accepted: usize,
     /// Cholesky factorisations tried while convexifying the Hessian.
     pub convexify_factorizations: usize,
+    /// Steps taken by the projection of the initial point onto the
+    /// equality constraints (`SqpSettings::initial_projection_steps`).
+    pub projection_steps: usize,
 }
 
 /// A stopwatch that adds into a `Duration`.

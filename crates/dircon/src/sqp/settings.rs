@@ -299,6 +299,12 @@ pub struct SqpSettings {
     /// Initial constraint multipliers, when none are given: least squares
     /// (faer) if true, zero otherwise.
     pub least_squares_multipliers: bool,
+    /// Gauss-Newton steps, at most, that move a cold initial point (no
+    /// warm start) towards the equality constraints before the first
+    /// iteration (`core/projection.rs`); 0: none.  Off by default: it is
+    /// for starts far from feasible, and a solver should not move a
+    /// caller's point unasked.
+    pub initial_projection_steps: usize,
     /// Least-squares initial multipliers larger than this are discarded
     /// (IPOPT's `constr_mult_init_max`).
     pub max_initial_multiplier: f64,
@@ -334,6 +340,7 @@ impl Default for SqpSettings {
             hessian: HessianMode::Auto,
             max_dense_quasi_newton: 2000,
             least_squares_multipliers: true,
+            initial_projection_steps: 0,
             max_initial_multiplier: 1e3,
             scaling: ScalingSettings::default(),
             qp: QpSettings::default(),

@@ -4,6 +4,7 @@
 pub(crate) mod iterate;
 pub(crate) mod linesearch;
 pub(crate) mod multipliers;
+pub(crate) mod projection;
 pub(crate) mod residuals;
 pub(crate) mod solver;
 pub(crate) mod stagnation;
