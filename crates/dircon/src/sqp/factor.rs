@@ -422,16 +422,32 @@ fn supernodal_ldlt_solve(s: &SymbolicSupernodalCholesky<usize>, l: &[f64], y: &m
         let height = width + pattern.len();
         for j in (0..width).rev() {
             let col = &values[j * height..(j + 1) * height];
-            let mut acc = y[start + j];
-            for (&r, &v) in pattern.iter().zip(&col[width..]) {
-                acc -= v * y[r];
-            }
+            let mut acc = y[start + j] - gathered_dot(pattern, &col[width..], y);
             for i in j + 1..width {
                 acc -= col[i] * y[start + i];
             }
             y[start + j] = acc;
         }
     }
+}
+
+/// `sum_k values[k] * y[rows[k]]` in four independent sums: one running
+/// sum makes each product wait for the last addition (four cycles a term),
+/// which was most of the backward solve's time (perf); four keep the
+/// adder busy.
+fn gathered_dot(rows: &[usize], values: &[f64], y: &[f64]) -> f64 {
+    let mut sums = [0.0; 4];
+    let (row_chunks, value_chunks) = (rows.chunks_exact(4), values.chunks_exact(4));
+    let (row_rest, value_rest) = (row_chunks.remainder(), value_chunks.remainder());
+    for (r, v) in row_chunks.zip(value_chunks) {
+        for k in 0..4 {
+            sums[k] += v[k] * y[r[k]];
+        }
+    }
+    for (&r, &v) in row_rest.iter().zip(value_rest) {
+        sums[0] += v * y[r];
+    }
+    (sums[0] + sums[1]) + (sums[2] + sums[3])
 }
 
 #[cfg(test)]
