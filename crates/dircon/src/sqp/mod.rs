@@ -16,6 +16,8 @@
 //! QP when the linearisation is inconsistent; a filter line search (or the
 //! l1 merit function) with second-order correction; a restoration phase and
 //! local-infeasibility detection when the violation stops decreasing.
+//! Before the first, when asked, a cold start is moved a few Gauss-Newton
+//! steps towards the equality rows.
 //! Layout: `core/` holds the loop against the traits of `core/traits.rs`;
 //! each concrete piece has its own file.
 

@@ -5,6 +5,7 @@
 //!                               faer symbolic factorisations
 //!  solve:
 //!    z0 projected on the bounds; scaling from the gradients at z0;
+//!    optionally a few steps towards the equality rows (projection.rs);
 //!    multipliers: warm start, or least squares (faer), or zero
 //!    loop
 //!      KKT measures at (z, lambda, mu); converged? limits?
