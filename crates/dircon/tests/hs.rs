@@ -629,9 +629,10 @@ fn l1_merit_globalisation_solves_the_problems_too() {
     }
 }
 
-/// The projection of the start onto the equality constraints, on every
-/// problem with equality rows: the same optima, and steps taken where the
-/// start is off the equalities and a Gauss-Newton step gets nearer.
+/// The projection of the start onto the equality constraints, on the
+/// equality-constrained problems and some mixed ones: the same optima, and
+/// steps taken where the start is off the equalities and a Gauss-Newton
+/// step gets nearer.
 #[test]
 fn a_start_projected_onto_the_equalities_reaches_the_same_optima() {
     let mut projected = 0;

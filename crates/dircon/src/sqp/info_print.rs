@@ -145,8 +145,8 @@ pub(crate) fn print_summary(out: &mut dyn Write, s: &SqpSolution) -> io::Result<
     )?;
     writeln!(
         out,
-        "  evaluations: f {}, grad {}, c {}, J {}, H {}",
-        c.objective, c.gradient, c.constraints, c.jacobian, c.hessian
+        "  evaluations: f {}, grad {}, c {}, J {}, H {}; start projection steps {}",
+        c.objective, c.gradient, c.constraints, c.jacobian, c.hessian, c.projection_steps
     )?;
     if let Some(report) = &s.infeasibility {
         write!(out, "{report}")?;

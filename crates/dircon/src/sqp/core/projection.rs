@@ -32,7 +32,8 @@ const REQUIRED_DECREASE: f64 = 0.1;
 /// Step lengths tried per projection step: 1, 1/2, 1/4, 1/8.
 const STEP_LENGTHS: usize = 4;
 
-/// Whether a row or variable of `kind` is held fixed by the projection.
+/// How the projection holds a row or variable of `kind`: equality rows
+/// met, fixed variables pinned, everything else free.
 fn pinned(kind: &BoundKind) -> Active {
     match kind {
         BoundKind::Equal => Active::Equal,
@@ -50,13 +51,14 @@ impl Run<'_> {
     }
 
     /// Up to `steps` projection steps from `it.z`, with the scaled `it.c`
-    /// and `it.jac` at it on entry and at the point reached on return.
+    /// and `it.jac` at it on entry and at the point reached on return;
+    /// returns whether the point moved.
     pub(crate) fn project_onto_equalities<P: Nlp, L: IterationLog>(
         &mut self,
         eval: &mut Evaluator<'_, P>,
         steps: usize,
         log: &mut L,
-    ) -> Result<(), SqpError> {
+    ) -> Result<bool, SqpError> {
         let s = self.s;
         let active = ActiveSet {
             rows: s.con_kind.iter().map(pinned).collect(),
@@ -75,6 +77,7 @@ impl Run<'_> {
         let mut z = vec![0.0; s.n];
         let mut c_trial = vec![0.0; s.m];
         let mut violation = self.equality_violation(&self.it.c);
+        let mut moved = false;
         for step in 0..steps {
             if violation <= self.settings().tol_primal {
                 break;
@@ -130,7 +133,8 @@ impl Run<'_> {
             std::mem::swap(&mut self.it.c, &mut c_trial);
             eval.jacobian(&self.it.z, &mut self.it.jac)?;
             self.info.counters.projection_steps += 1;
+            moved = true;
         }
-        Ok(())
+        Ok(moved)
     }
 }

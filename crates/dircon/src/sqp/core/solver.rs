@@ -437,8 +437,7 @@ impl<'s> Run<'s> {
         self.it.f = eval.objective(&self.it.z)?;
         eval.constraints(&self.it.z, &mut self.it.c)?;
         let steps = self.settings().initial_projection_steps;
-        if steps > 0 && warm.is_none() {
-            self.project_onto_equalities(eval, steps, log)?;
+        if steps > 0 && warm.is_none() && self.project_onto_equalities(eval, steps, log)? {
             self.it.f = eval.objective(&self.it.z)?;
             eval.gradient(&self.it.z, &mut self.it.grad)?;
         }
