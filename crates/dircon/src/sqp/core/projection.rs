@@ -17,6 +17,7 @@
 //! iterations to 230 and 21-40 from 294 to 248 (BENCHMARKS.md); the
 //! walking guess, whose violation no step of it lowers, is left as it is.
 
+use super::super::eqp::targets;
 use super::super::error::SqpError;
 use super::super::evaluator::Evaluator;
 use super::super::info::Stopwatch;
@@ -82,17 +83,19 @@ impl Run<'_> {
             if violation <= self.settings().tol_primal {
                 break;
             }
-            let r: Vec<f64> = (0..s.m)
-                .map(|i| match active.rows[i] {
-                    Active::Equal => self.con_lower[i] - self.it.c[i],
-                    _ => 0.0,
-                })
-                .collect();
+            let (r, t) = targets(
+                s,
+                &active,
+                &self.it.z,
+                &self.it.c,
+                &self.con_lower,
+                &self.con_upper,
+            );
             let sw = Stopwatch::start();
             let kkt = &mut self.solver.kkt;
             let solution = kkt
                 .factor(&w, &self.it.jac, &s.jac, &active)
-                .and_then(|_| kkt.solve(&zeros_n, &r, &zeros_n, &s.jac, None));
+                .and_then(|_| kkt.solve(&zeros_n, &r, &t, &s.jac, None));
             sw.stop_into(&mut self.info.linalg_time);
             let Some(sol) = solution else {
                 log.message(0, "projection: KKT system singular, start kept");

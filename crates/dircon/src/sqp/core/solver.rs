@@ -434,13 +434,12 @@ impl<'s> Run<'s> {
             self.con_upper[i] = s.con_upper[i] * scaling.constraints[i];
         }
         eval.set_scaling(scaling);
-        self.it.f = eval.objective(&self.it.z)?;
         eval.constraints(&self.it.z, &mut self.it.c)?;
         let steps = self.settings().initial_projection_steps;
         if steps > 0 && warm.is_none() && self.project_onto_equalities(eval, steps, log)? {
-            self.it.f = eval.objective(&self.it.z)?;
             eval.gradient(&self.it.z, &mut self.it.grad)?;
         }
+        self.it.f = eval.objective(&self.it.z)?;
         self.it.violation = violation(&self.it.c, &self.con_lower, &self.con_upper).0;
         self.filter = Filter::new(self.it.violation, &self.settings().filter);
         match warm {
