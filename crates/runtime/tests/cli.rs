@@ -239,11 +239,11 @@ fn a_dry_run_completes_and_its_log_reports() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let out = text(&o);
     // A busy machine may skip a slot; the trajectory stays on the clock,
-    // so streamed periods and slots skipped while streaming cover all the
-    // samples (the log says which slots were skipped where).
-    let (streamed, skipped) =
-        assert_stream_matches_plan(&bus_map(), &plan(), &read_log(&log).unwrap());
-    assert_eq!(streamed + skipped, ROWS as u64, "{out}");
+    // so the samples left out are those of the slots skipped (the log
+    // says which slots were skipped where).
+    let streamed =
+        assert_stream_matches_plan(&bus_map(), &plan(), &read_log(&log).unwrap(), ROWS as u64)
+            .periods;
     assert!(
         out.contains(&format!("COMPLETED: {streamed} streaming periods")),
         "{out}"

@@ -143,13 +143,12 @@ fn two_cycles_stream_one_command_per_driver_per_period() {
     );
     assert_eq!(r.result.exit_code(), 0);
     assert_start_and_end_in_order(&r.map, &r.seen);
-    let (periods, skipped) = assert_stream_matches_plan(&r.map, &r.plan, &r.log);
     // Two cycles of 72 samples: one command per driver per period, a slot
     // the loop missed (a loaded host) skipping its sample.
-    assert_eq!(periods + skipped, 2 * ROWS as u64, "{periods} + {skipped}");
-    assert!(skipped <= 10, "{skipped} slots skipped");
-    assert_eq!(r.result.stream_periods, periods);
-    assert_log_holds_the_bus(&r.map, &r.log, &r.seen, 0);
+    let streamed = assert_stream_matches_plan(&r.map, &r.plan, &r.log, 2 * ROWS as u64);
+    assert!(streamed.missing <= 10, "{streamed:?}");
+    assert_eq!(r.result.stream_periods, streamed.periods);
+    assert_log_holds_the_bus(&r.map, &r.log, &r.seen);
     // The drivers counted the same traffic as the tap.
     let frames: u64 = r.observed.frames.iter().sum();
     assert_eq!(frames, r.log.topic("/command").count() as u64);
@@ -168,7 +167,7 @@ fn two_cycles_stream_one_command_per_driver_per_period() {
     }
     let d = rep.distance_m.unwrap();
     assert!(
-        (d - STRIDE_M * periods as f64 / ROWS as f64).abs() < 0.01,
+        (d - STRIDE_M * streamed.periods as f64 / ROWS as f64).abs() < 0.01,
         "{d}"
     );
     let sr = rep.specific_resistance.unwrap();
@@ -228,7 +227,7 @@ fn fault_run(injection: Injection) -> (Run, u64, String, Option<String>) {
         "exit {worst} periods after the fault, {late} skipped"
     );
     // Nothing the bus carried is missing from the log.
-    assert_log_holds_the_bus(&r.map, &r.log, &r.seen, 2);
+    assert_log_holds_the_bus(&r.map, &r.log, &r.seen);
     (r, k, kind, joint)
 }
 

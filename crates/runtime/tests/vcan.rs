@@ -256,13 +256,8 @@ fn two_cycles_stream_with_one_command_per_driver_per_period() {
     assert_start_and_end_in_order(&map, &seen);
     let log = read_log(&log_path).expect("the log");
     assert_eq!(log.damage, None);
-    let (periods, skipped) = assert_stream_matches_plan(&map, &plan(), &log);
-    assert_eq!(
-        periods + skipped,
-        2 * ROWS as u64,
-        "{periods} + {skipped} skipped"
-    );
-    assert_log_holds_the_bus(&map, &log, &seen, 0);
+    let streamed = assert_stream_matches_plan(&map, &plan(), &log, 2 * ROWS as u64);
+    assert_log_holds_the_bus(&map, &log, &seen);
     // Every frame on the bus reached the driver it was for: mit-sim
     // counted them too.
     if let Some(summary) = summary {
@@ -275,7 +270,10 @@ fn two_cycles_stream_with_one_command_per_driver_per_period() {
             assert!(line.contains(&want), "{line} (expected {want})");
         }
     }
-    eprintln!("vcan stream: {periods} periods streamed, {skipped} skipped; {out}");
+    eprintln!(
+        "vcan stream: {} periods streamed, {} samples skipped; {out}",
+        streamed.periods, streamed.missing
+    );
 }
 
 #[test]
@@ -316,7 +314,7 @@ fn sigint_mid_run_stands_down_and_exits_motor_mode_on_every_driver() {
     assert_ramped_down_then_exit(&map, &log, k, 51);
     assert_start_and_end_in_order(&map, &seen);
     last_frame_is_exit(&map, &seen);
-    assert_log_holds_the_bus(&map, &log, &seen, 0);
+    assert_log_holds_the_bus(&map, &log, &seen);
 }
 
 /// A driver of this process misbehaving mid-stream; the runtime must damp
@@ -365,7 +363,7 @@ fn fault_over_vcan(injection: Injection, kind: &str, joint: &str) {
     last_frame_is_exit(&map, &seen);
     assert_start_and_end_in_order(&map, &seen);
     // Nothing the bus carried before (or after) the fault is missing.
-    assert_log_holds_the_bus(&map, &log, &seen, 2);
+    assert_log_holds_the_bus(&map, &log, &seen);
 }
 
 #[test]

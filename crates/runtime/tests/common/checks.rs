@@ -68,35 +68,49 @@ pub fn assert_start_and_end_in_order(map: &BusMap, seen: &[Seen]) {
     );
 }
 
+/// How the streamed commands covered the plan.
+#[derive(Debug, Clone, Copy)]
+pub struct Streamed {
+    /// Streaming periods (one command per driver in each).
+    pub periods: u64,
+    /// Samples never sent: their slots were skipped by a late loop.
+    pub missing: u64,
+}
+
 /// The log's streamed commands: exactly one per driver per streaming
 /// period, sample advancing with the period, and each frame decoding to
-/// the plan (and the bus map's gains) within one quantisation step.
-/// Returns (streaming periods, slots skipped while streaming).
-pub fn assert_stream_matches_plan(map: &BusMap, plan: &Plan, log: &LogContents) -> (u64, u64) {
+/// the plan (and the bus map's gains) within one quantisation step.  The
+/// stream covers samples `0..samples`; every sample it left out is one
+/// whose slot the clock skipped, as the log's `/timing` says: a gap in the
+/// stream is the skip of the period after it, and samples left at the end
+/// (their slots skipped, the stream's time was up) are at most the skip
+/// of the first period after the stream.
+pub fn assert_stream_matches_plan(
+    map: &BusMap,
+    plan: &Plan,
+    log: &LogContents,
+    samples: u64,
+) -> Streamed {
     let stream: Vec<&Value> = log
         .topic("/command")
         .map(|m| &m.json)
         .filter(|j| j["phase"] == "stream")
         .collect();
-    let mut periods = 0;
-    let mut skipped = 0;
+    // (period, sample) of the first joint's stream: every joint's is the same.
+    let mut clock: Vec<(u64, u64)> = Vec::new();
     for (i, j) in map.joints.iter().enumerate() {
-        let mine: Vec<&&Value> = stream
+        let mine: Vec<(u64, u64, &Value)> = stream
             .iter()
             .filter(|c| c["joint"] == j.name.as_str())
+            .map(|c| (c["k"].as_u64().unwrap(), c["sample"].as_u64().unwrap(), *c))
             .collect();
         let tol = steps(j);
-        let mut last: Option<(u64, u64)> = None;
-        for c in &mine {
-            let (k, s) = (c["k"].as_u64().unwrap(), c["sample"].as_u64().unwrap());
-            if let Some((k0, s0)) = last {
-                assert!(k > k0, "{}: two commands in period {k}", j.name);
-                assert_eq!(k - k0, s - s0, "{}: samples must follow the clock", j.name);
-                if i == 0 {
-                    skipped += k - k0 - 1;
-                }
-            }
-            last = Some((k, s));
+        for w in mine.windows(2) {
+            let ((k0, s0, _), (k, s, _)) = (w[0], w[1]);
+            assert!(k > k0, "{}: two commands in period {k}", j.name);
+            assert_eq!(k - k0, s - s0, "{}: samples must follow the clock", j.name);
+        }
+        for &(_, s, c) in &mine {
             let data = hex_bytes(c["data"].as_str().unwrap());
             let got = joint_side(j, &data);
             let x = plan.sample(i, s);
@@ -112,12 +126,52 @@ pub fn assert_stream_matches_plan(map: &BusMap, plan: &Plan, log: &LogContents) 
                 );
             }
         }
+        let ks: Vec<(u64, u64)> = mine.iter().map(|&(k, s, _)| (k, s)).collect();
         if i == 0 {
-            periods = mine.len() as u64;
+            clock = ks;
+        } else {
+            assert_eq!(
+                ks, clock,
+                "{}: streamed periods differ from the first joint's",
+                j.name
+            );
         }
-        assert_eq!(mine.len() as u64, periods, "{}: streamed periods", j.name);
     }
-    (periods, skipped)
+    let (Some(&(_, s_first)), Some(&(k_last, s_last))) = (clock.first(), clock.last()) else {
+        panic!("nothing streamed");
+    };
+    assert_eq!(s_first, 0, "the stream starts at its first sample");
+    assert!(s_last < samples, "sample {s_last} streamed of {samples}");
+    let periods = clock.len() as u64;
+    let gaps = s_last + 1 - periods;
+    let skipped = |k: u64| -> u64 {
+        log.topic("/timing")
+            .find(|m| m.json["k"].as_u64() == Some(k))
+            .and_then(|m| m.json["skipped_slots"].as_u64())
+            .unwrap_or_else(|| panic!("no /timing record of period {k}"))
+    };
+    let skipped_in_stream: u64 = clock[1..].iter().map(|&(k, _)| skipped(k)).sum();
+    assert_eq!(
+        gaps, skipped_in_stream,
+        "gaps in the stream vs slots skipped in it"
+    );
+    let trailing = samples - 1 - s_last;
+    if trailing > 0 {
+        let after = log
+            .topic("/timing")
+            .filter_map(|m| m.json["k"].as_u64())
+            .find(|&k| k > k_last)
+            .expect("a period after the stream");
+        assert!(
+            trailing <= skipped(after),
+            "{trailing} samples left at the end, {} slots skipped there",
+            skipped(after)
+        );
+    }
+    Streamed {
+        periods,
+        missing: gaps + trailing,
+    }
 }
 
 /// After the fault of period `fault_k`: every driver is sent only damping

@@ -127,15 +127,13 @@ pub fn hex(data: &[u8]) -> String {
 }
 
 /// Checks that the log holds every frame the tap saw, commands per driver
-/// and replies in order, byte for byte, and nothing else; up to
-/// `late_replies` replies at the very end may be missing from the log
-/// (they came after the runtime stopped listening).
-pub fn assert_log_holds_the_bus(
-    map: &BusMap,
-    log: &LogContents,
-    seen: &[Seen],
-    late_replies: usize,
-) {
+/// and replies in order, byte for byte, and nothing else.  Replies that
+/// came after the runtime's last frame on the bus may be missing from the
+/// log's end: a driver lagging behind (an emulated VM's stall) answers
+/// after the runtime stopped waiting; every reply before that frame was in
+/// the runtime's socket when it last read it.
+pub fn assert_log_holds_the_bus(map: &BusMap, log: &LogContents, seen: &[Seen]) {
+    let context = log_context(log);
     let logged = logged_commands(log);
     for (j, sent) in map.joints.iter().zip(per_driver(map, seen)) {
         let on_bus: Vec<String> = sent
@@ -159,24 +157,65 @@ pub fn assert_log_holds_the_bus(
         assert_eq!(
             on_bus.len(),
             in_log.len(),
-            "{}: frames on the bus vs commands in the log",
+            "{}: frames on the bus vs commands in the log; {context}",
             j.name
         );
-        assert!(on_bus == in_log, "{}: the log differs from the bus", j.name);
+        assert!(
+            on_bus == in_log,
+            "{}: the log differs from the bus; {context}",
+            j.name
+        );
     }
+    let reply_ids = map.reply_ids();
+    let last_command = seen
+        .iter()
+        .rposition(|s| {
+            map.joints
+                .iter()
+                .any(|j| u16::from(j.can_id) == s.frame.id())
+        })
+        .expect("the runtime sent something");
+    let before_last_command = seen[..last_command]
+        .iter()
+        .filter(|s| reply_ids.contains(&s.frame.id()))
+        .count();
     let on_bus: Vec<String> = replies(map, seen).iter().map(|f| hex(f.data())).collect();
     let in_log: Vec<String> = log
         .topic("/feedback")
         .map(|m| m.json["data"].as_str().unwrap_or("").to_string())
         .collect();
+    if let Some(n) = (0..in_log.len().min(on_bus.len())).find(|&n| in_log[n] != on_bus[n]) {
+        panic!(
+            "reply {n} of {} on the bus is {}, in the log {} (logged in period {}); {context}",
+            on_bus.len(),
+            on_bus[n],
+            in_log[n],
+            log.topic("/feedback")
+                .nth(n)
+                .map_or(Value::Null, |m| m.json["k"].clone())
+        );
+    }
     assert!(
-        in_log.len() <= on_bus.len() && on_bus.len() <= in_log.len() + late_replies,
-        "{} replies on the bus, {} in the log",
+        in_log.len() <= on_bus.len() && in_log.len() >= before_last_command,
+        "{} replies on the bus ({before_last_command} before the runtime's last frame), \
+         {} in the log; {context}",
         on_bus.len(),
         in_log.len()
     );
-    assert!(
-        on_bus[..in_log.len()] == in_log[..],
-        "the logged replies differ from the bus"
-    );
+}
+
+/// What the log says of how the run went, for a failure message: its
+/// events and the final counts.
+fn log_context(log: &LogContents) -> String {
+    let events: Vec<String> = log
+        .topic("/events")
+        .map(|m| {
+            let j = &m.json;
+            match j["kind"].as_str() {
+                Some("finished") => format!("finished {}", j["detail"]),
+                _ => format!("k {} {}", j["k"], j["reason"].as_str().unwrap_or("?")),
+            }
+        })
+        .collect();
+    format!("log events: [{}]", events.join("; "))
 }
