@@ -205,3 +205,23 @@ fn server_stops_on_a_bus_fault() {
     let (_, result) = sim.stop();
     assert!(matches!(result, Err(BusError::BusOff { .. })), "{result:?}");
 }
+
+#[test]
+fn a_stop_still_answers_the_frames_already_queued() {
+    let hub = MemoryHub::new();
+    let mut server = SimServer::new(vec![driver(None)]);
+    let mut bus = hub.endpoint(&[7]);
+    let mut client = hub.endpoint(&[0]);
+    for _ in 0..5 {
+        client.send(&Frame::new(7, &hold(0.0)).unwrap()).unwrap();
+    }
+    // Stopped before it starts: it serves only what is queued, and ends.
+    let stop = std::sync::atomic::AtomicBool::new(true);
+    server.serve(&mut bus, &stop).unwrap();
+    assert_eq!(server.drivers()[0].stats().received, 5);
+    let mut replies = 0;
+    while client.recv(Instant::now()).unwrap().is_some() {
+        replies += 1;
+    }
+    assert_eq!(replies, 5);
+}

@@ -9,9 +9,13 @@ use std::time::{Duration, Instant};
 use super::SimDriver;
 use crate::bus::Bus;
 use crate::error::BusError;
+use crate::frame::Frame;
 
 /// How often the loop wakes without traffic, to integrate and check `stop`.
 const IDLE_WAKE: Duration = Duration::from_millis(2);
+/// Queued frames a stop still answers at most, so that a bus that never
+/// falls silent cannot hold it.
+const DRAIN_LIMIT: usize = 4096;
 
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct ServerStats {
@@ -66,8 +70,11 @@ impl SimServer {
         &self.stats
     }
 
-    /// Answers every frame until `stop` is set or the bus faults.  Time
-    /// starts at the call.
+    /// Answers every frame until `stop` is set or the bus faults, and then
+    /// the frames already queued when it was set: a stop that comes right
+    /// after the controller's last frame (while the drivers lag behind, as
+    /// in an emulated VM) still leaves every frame answered and counted.
+    /// Time starts at the call.
     pub fn serve(&mut self, bus: &mut dyn Bus, stop: &AtomicBool) -> Result<(), BusError> {
         self.serve_with(bus, stop, &mut |_, _| {})
     }
@@ -92,20 +99,24 @@ impl SimServer {
         let epoch = Instant::now();
         let slow_time = self.slow_time;
         let clock = || epoch.elapsed() / slow_time;
-        while !stop.load(Ordering::Relaxed) {
-            match bus.recv(Instant::now() + IDLE_WAKE) {
+        let (mut stopping, mut drained) = (false, 0);
+        loop {
+            stopping = stopping || stop.load(Ordering::Relaxed);
+            if stopping {
+                drained += 1;
+                if drained > DRAIN_LIMIT {
+                    return Ok(());
+                }
+            }
+            // Once stopping, only what is queued already: no waiting.
+            let wait = if stopping { Duration::ZERO } else { IDLE_WAKE };
+            match bus.recv(Instant::now() + wait) {
                 Ok(Some(f)) => {
                     let now = clock();
                     advance(&mut self.drivers, now);
-                    match self
-                        .drivers
-                        .iter_mut()
-                        .find(|d| u16::from(d.params().can_id) == f.id())
-                    {
-                        Some(d) => bus.send(&d.handle(f.data(), now))?,
-                        None => self.stats.foreign += 1,
-                    }
+                    self.answer(bus, &f, now)?;
                 }
+                Ok(None) if stopping => return Ok(()),
                 Ok(None) => {}
                 Err(e) if !e.is_fault() => {
                     self.stats.error_frames += 1;
@@ -116,7 +127,22 @@ impl SimServer {
             advance(&mut self.drivers, clock());
             watch(clock(), &self.drivers);
         }
-        Ok(())
+    }
+
+    /// The addressed driver's answer to `f`, sent; a frame for no driver
+    /// is counted.
+    fn answer(&mut self, bus: &mut dyn Bus, f: &Frame, now: Duration) -> Result<(), BusError> {
+        match self
+            .drivers
+            .iter_mut()
+            .find(|d| u16::from(d.params().can_id) == f.id())
+        {
+            Some(d) => bus.send(&d.handle(f.data(), now)),
+            None => {
+                self.stats.foreign += 1;
+                Ok(())
+            }
+        }
     }
 
     /// Serves in a new thread until [`SimHandle::stop`].
