@@ -187,35 +187,54 @@ impl SymmetricFactor {
     }
 
     /// Gathers the caller's values (on its upper-triangle pattern) into the
-    /// permuted triangle.
-    fn gather(&mut self, values: &[f64]) {
+    /// permuted triangle and runs `numeric`, one of faer's numeric
+    /// factorisations, on it with the symbolic factor, the factor's values
+    /// and the workspace.
+    fn factor_with<R>(
+        &mut self,
+        values: &[f64],
+        numeric: impl FnOnce(
+            &SymbolicCholesky<usize>,
+            &mut [f64],
+            SparseColMatRef<'_, usize, f64>,
+            Side,
+            &mut MemStack,
+        ) -> R,
+    ) -> R {
         for (&slot, &v) in self.slot_map.iter().zip(values) {
             self.permuted_values[slot] = v;
         }
+        let sym =
+            SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.colptr, None, &self.rowval);
+        let a = SparseColMatRef::new(sym, &self.permuted_values);
+        numeric(
+            &self.symbolic,
+            &mut self.l_values,
+            a,
+            self.side,
+            MemStack::new(&mut self.work),
+        )
     }
 
     /// Cholesky factorisation; `false` if the matrix is not (numerically)
     /// positive definite.
     pub fn llt(&mut self, values: &[f64]) -> bool {
-        self.gather(values);
-        let sym =
-            SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.colptr, None, &self.rowval);
-        let a = SparseColMatRef::new(sym, &self.permuted_values);
-        let ok = self
-            .symbolic
-            .factorize_numeric_llt(
-                &mut self.l_values,
-                a,
-                self.side,
-                LltRegularization {
-                    dynamic_regularization_delta: 0.0,
-                    dynamic_regularization_epsilon: 0.0,
-                },
-                Par::Seq,
-                MemStack::new(&mut self.work),
-                Spec::<LltParams, f64>::default(),
-            )
-            .is_ok();
+        let ok = self.factor_with(values, |symbolic, l, a, side, stack| {
+            symbolic
+                .factorize_numeric_llt(
+                    l,
+                    a,
+                    side,
+                    LltRegularization {
+                        dynamic_regularization_delta: 0.0,
+                        dynamic_regularization_epsilon: 0.0,
+                    },
+                    Par::Seq,
+                    stack,
+                    Spec::<LltParams, f64>::default(),
+                )
+                .is_ok()
+        });
         self.kind = if ok { Kind::Llt } else { Kind::None };
         ok
     }
@@ -224,26 +243,23 @@ impl SymmetricFactor {
     /// `tiny` in magnitude keep their sign and are set to `tiny`.  Returns the
     /// inertia, or `None` on an exactly zero pivot.
     pub fn ldlt(&mut self, values: &[f64], tiny: f64) -> Option<Inertia> {
-        self.gather(values);
-        let sym =
-            SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.colptr, None, &self.rowval);
-        let a = SparseColMatRef::new(sym, &self.permuted_values);
-        let ok = self
-            .symbolic
-            .factorize_numeric_ldlt(
-                &mut self.l_values,
-                a,
-                self.side,
-                LdltRegularization {
-                    dynamic_regularization_signs: None,
-                    dynamic_regularization_delta: tiny,
-                    dynamic_regularization_epsilon: tiny,
-                },
-                Par::Seq,
-                MemStack::new(&mut self.work),
-                Spec::<LdltParams, f64>::default(),
-            )
-            .is_ok();
+        let ok = self.factor_with(values, |symbolic, l, a, side, stack| {
+            symbolic
+                .factorize_numeric_ldlt(
+                    l,
+                    a,
+                    side,
+                    LdltRegularization {
+                        dynamic_regularization_signs: None,
+                        dynamic_regularization_delta: tiny,
+                        dynamic_regularization_epsilon: tiny,
+                    },
+                    Par::Seq,
+                    stack,
+                    Spec::<LdltParams, f64>::default(),
+                )
+                .is_ok()
+        });
         if !ok {
             self.kind = Kind::None;
             return None;

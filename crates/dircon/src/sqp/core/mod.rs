@@ -2,6 +2,7 @@
 //! `traits.rs`; the concrete pieces (Clarabel QPs, faer factorisations, the
 //! merit function, the recording) live beside this folder.
 pub(crate) mod iterate;
+pub(crate) mod least_change;
 pub(crate) mod linesearch;
 pub(crate) mod multipliers;
 pub(crate) mod projection;

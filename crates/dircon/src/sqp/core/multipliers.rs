@@ -6,7 +6,6 @@
 //! zeros would give the first QP the objective's curvature only.  As in
 //! IPOPT, an estimate larger than `max_initial_multiplier` is discarded.
 
-use super::super::info::Stopwatch;
 use super::super::problem::BoundKind;
 use super::super::qp::{Active, ActiveSet};
 use super::solver::Run;
@@ -15,7 +14,6 @@ use super::traits::IterationLog;
 impl Run<'_> {
     pub(crate) fn least_squares_multipliers<L: IterationLog>(&mut self, log: &mut L) {
         let s = self.s;
-        let sw = Stopwatch::start();
         let mut active = ActiveSet {
             rows: vec![Active::No; s.m],
             vars: vec![Active::No; s.n],
@@ -34,17 +32,11 @@ impl Run<'_> {
         if active.rows.iter().all(|a| *a == Active::No) {
             return;
         }
-        let mut w = vec![0.0; self.hess_csc.len()];
-        for &slot in &self.solver.hess_pattern.diag_slot {
-            w[slot] = 1.0;
-        }
-        let kkt = &mut self.solver.kkt;
-        let zeros_m = vec![0.0; s.m];
-        let zeros_n = vec![0.0; s.n];
-        let solution = kkt
-            .factor(&w, &self.it.jac, &s.jac, &active)
-            .and_then(|_| kkt.solve(&self.it.grad, &zeros_m, &zeros_n, &s.jac, None));
-        sw.stop_into(&mut self.info.linalg_time);
+        let w = self.diagonal_metric(|_| 1.0);
+        let (zeros_m, zeros_n) = (vec![0.0; s.m], vec![0.0; s.n]);
+        let grad = std::mem::take(&mut self.it.grad);
+        let solution = self.solve_least_change(&w, &active, &grad, &zeros_m, &zeros_n);
+        self.it.grad = grad;
         let Some(sol) = solution else {
             log.message(
                 0,

@@ -20,7 +20,6 @@
 use super::super::eqp::targets;
 use super::super::error::SqpError;
 use super::super::evaluator::Evaluator;
-use super::super::info::Stopwatch;
 use super::super::problem::{BoundKind, Nlp};
 use super::super::qp::{Active, ActiveSet};
 use super::iterate::project;
@@ -65,15 +64,14 @@ impl Run<'_> {
             rows: s.con_kind.iter().map(pinned).collect(),
             vars: s.var_kind.iter().map(pinned).collect(),
         };
-        let mut w = vec![0.0; self.hess_csc.len()];
-        for (j, &slot) in self.solver.hess_pattern.diag_slot.iter().enumerate() {
+        let w = self.diagonal_metric(|j| {
             let range = s.var_upper[j] - s.var_lower[j];
-            w[slot] = if range.is_finite() && range > 0.0 {
+            if range.is_finite() && range > 0.0 {
                 1.0 / (range * range)
             } else {
                 1.0
-            };
-        }
+            }
+        });
         let zeros_n = vec![0.0; s.n];
         let mut z = vec![0.0; s.n];
         let mut c_trial = vec![0.0; s.m];
@@ -91,12 +89,7 @@ impl Run<'_> {
                 &self.con_lower,
                 &self.con_upper,
             );
-            let sw = Stopwatch::start();
-            let kkt = &mut self.solver.kkt;
-            let solution = kkt
-                .factor(&w, &self.it.jac, &s.jac, &active)
-                .and_then(|_| kkt.solve(&zeros_n, &r, &t, &s.jac, None));
-            sw.stop_into(&mut self.info.linalg_time);
+            let solution = self.solve_least_change(&w, &active, &zeros_n, &r, &t);
             let Some(sol) = solution else {
                 log.message(0, "projection: KKT system singular, start kept");
                 break;
