@@ -66,6 +66,10 @@ pub enum BusError {
     BusOff { iface: String },
     #[error("CAN error frame on {iface}: {description}")]
     ErrorFrame { iface: String, description: String },
+    #[error(
+        "{iface}: the kernel dropped {dropped} received frame(s): this socket's receive queue was full"
+    )]
+    RxDropped { iface: String, dropped: u32 },
     #[error("I/O error on {iface}: {source}")]
     Io {
         iface: String,
@@ -79,10 +83,12 @@ pub enum BusError {
 impl BusError {
     /// True for the errors after which no further traffic can be trusted:
     /// a full transmit queue, bus-off, a closed bus, an I/O failure.  An
-    /// error frame (e.g. a warning level reached) is reported but is not
-    /// by itself a fault.
+    /// error frame (e.g. a warning level reached) and frames the kernel
+    /// dropped from a full receive queue are reported but are not by
+    /// themselves faults: the frames still arriving can be trusted, and a
+    /// caller that counts replies sees which ones are missing.
     pub fn is_fault(&self) -> bool {
-        !matches!(self, Self::ErrorFrame { .. })
+        !matches!(self, Self::ErrorFrame { .. } | Self::RxDropped { .. })
     }
 }
 

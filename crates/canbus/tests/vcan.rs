@@ -301,3 +301,80 @@ fn slow_time_is_allowed_on_the_test_interface() {
     };
     canbus::vcan::check_slow_time(&iface, 8).expect("vcan is virtual");
 }
+
+/// Reads until the bus is quiet for a while: the frames' counters and the
+/// drops the socket reported.
+fn drain(bus: &mut SocketCanBus) -> (Vec<u32>, u64) {
+    let (mut counters, mut dropped) = (Vec::new(), 0u64);
+    loop {
+        match bus.recv(Instant::now() + Duration::from_millis(300)) {
+            Ok(Some(f)) => counters.push(u32::from_le_bytes(f.data()[..4].try_into().unwrap())),
+            Ok(None) => return (counters, dropped),
+            Err(canbus::BusError::RxDropped { dropped: n, .. }) => dropped += u64::from(n),
+            Err(e) => panic!("unexpected bus error: {e}"),
+        }
+    }
+}
+
+#[test]
+fn a_full_receive_queue_is_reported_with_how_many_frames_were_dropped() {
+    let Some(iface) = canbus::vcan::test_interface() else {
+        return;
+    };
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    const ID: u16 = 0x123;
+    // A CAN frame's buffer costs the receive queue far more than 128
+    // bytes, so this overflows whatever the default queue size.
+    let queue_bytes: u32 = std::fs::read_to_string("/proc/sys/net/core/rmem_default")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or(0);
+    let sent = (queue_bytes / 128).clamp(3000, 200_000);
+    let mut reader = SocketCanBus::open(&iface, &[ID]).expect("open the reader");
+    let mut writer = SocketCanBus::open(&iface, &[]).expect("open the writer");
+    let send = |writer: &mut SocketCanBus, n: u32| {
+        let frame = Frame::new(ID, &n.to_le_bytes()).unwrap();
+        for _ in 0..1000 {
+            match writer.send(&frame) {
+                Ok(()) => return,
+                Err(canbus::BusError::TxQueueFull { .. }) => {
+                    std::thread::sleep(Duration::from_millis(1))
+                }
+                Err(e) => panic!("send {n}: {e}"),
+            }
+        }
+        panic!("send {n}: the transmit queue stayed full");
+    };
+    // Far more than the reader's receive buffer holds, while it does not
+    // read; paced so that the interface's own backlog never overflows
+    // (drops there are the kernel's, not this socket's, and uncounted).
+    for n in 0..sent {
+        send(&mut writer, n);
+        if n % 50 == 49 {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+    let (mut counters, mut dropped) = drain(&mut reader);
+    assert!(
+        !counters.is_empty() && (counters.len() as u32) < sent,
+        "{} of {sent} frames read: the queue did not overflow",
+        counters.len()
+    );
+    // The drops are counted on the next frame the kernel queues.
+    send(&mut writer, sent);
+    let (after, more) = drain(&mut reader);
+    counters.extend(after);
+    dropped += more;
+    assert!(dropped > 0, "no drops reported");
+    assert_eq!(
+        counters.len() as u64 + dropped,
+        u64::from(sent) + 1,
+        "{} frames read, {dropped} reported dropped",
+        counters.len()
+    );
+    assert!(
+        counters.windows(2).all(|w| w[0] < w[1]),
+        "frames out of order"
+    );
+    assert_eq!(counters.last(), Some(&sent), "the last frame was read");
+}

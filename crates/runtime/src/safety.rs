@@ -59,7 +59,7 @@ impl BusFault {
             BusError::Io { source, .. } | BusError::Open { source, .. } => Self::Io {
                 errno: source.raw_os_error().unwrap_or(0),
             },
-            BusError::ErrorFrame { .. } => Self::Io { errno: 0 },
+            BusError::ErrorFrame { .. } | BusError::RxDropped { .. } => Self::Io { errno: 0 },
         })
     }
 }

@@ -24,7 +24,8 @@ pub trait Bus: Send {
     /// Waits for the next frame that passes this endpoint's filter.
     /// `Ok(None)` means the deadline passed first.  An error frame on the
     /// bus is returned as an error ([`BusError::ErrorFrame`] or
-    /// [`BusError::BusOff`]), and the endpoint stays usable.
+    /// [`BusError::BusOff`]), and so are frames the transport lost before
+    /// they were read ([`BusError::RxDropped`]); the endpoint stays usable.
     fn recv(&mut self, deadline: Instant) -> Result<Option<Frame>, BusError>;
 }
 

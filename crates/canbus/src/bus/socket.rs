@@ -1,14 +1,19 @@
 //! The SocketCAN transport: a raw CAN socket with kernel filters on the ids
-//! we listen to and error frames switched on.
+//! we listen to, error frames switched on, and the kernel's count of the
+//! frames it dropped from a full receive queue (`SO_RXQ_OVFL`) read with
+//! every frame, so that an overflow is reported instead of silent.
 
-use std::io;
+use std::io::{self, IoSliceMut};
+use std::os::fd::{AsFd, AsRawFd};
 use std::time::{Duration, Instant};
 
 use nix::errno::Errno;
+use nix::poll::{PollFd, PollFlags, PollTimeout, poll};
+use nix::sys::socket::{ControlMessageOwned, MsgFlags, recvmsg, setsockopt, sockopt};
 use socketcan::errors::CAN_ERR_BUSOFF;
-use socketcan::id::{CAN_EFF_FLAG, CAN_ERR_MASK, CAN_RTR_FLAG, CAN_SFF_MASK};
+use socketcan::id::{CAN_EFF_FLAG, CAN_ERR_FLAG, CAN_ERR_MASK, CAN_RTR_FLAG, CAN_SFF_MASK};
 use socketcan::{
-    CanDataFrame, CanFilter, CanFrame, CanSocket, EmbeddedFrame, Id, Socket, SocketOptions,
+    CanDataFrame, CanErrorFrame, CanFilter, CanSocket, EmbeddedFrame, Socket, SocketOptions,
     StandardId,
 };
 
@@ -20,10 +25,28 @@ use crate::frame::Frame;
 /// normally answers ENOBUFS at once; this bounds the other case.
 const SEND_TIMEOUT: Duration = Duration::from_millis(20);
 
+/// Bytes of a classic `struct can_frame`: the id word, the length, three
+/// bytes of padding and reserved fields, eight data bytes.
+const CAN_MTU: usize = 16;
+
+/// One frame as read from the socket.
+enum Received {
+    Data(Frame),
+    Error(CanErrorFrame),
+    /// Remote and extended-id frames: not ours.
+    Other,
+}
+
 /// A raw SocketCAN socket bound to one interface.
 pub struct SocketCanBus {
     sock: CanSocket,
     iface: String,
+    /// The kernel's drop count when we last read it (it counts from the
+    /// socket's creation and wraps at 2^32).
+    kernel_drops: u32,
+    /// A frame read together with a higher drop count: the drops are
+    /// reported first, the frame by the next `recv`.
+    pending: Option<Received>,
 }
 
 impl SocketCanBus {
@@ -49,9 +72,12 @@ impl SocketCanBus {
         }
         sock.set_error_filter(CAN_ERR_MASK).map_err(open_err)?;
         sock.set_write_timeout(SEND_TIMEOUT).map_err(open_err)?;
+        setsockopt(&sock, sockopt::RxqOvfl, &1).map_err(|e| open_err(e.into()))?;
         Ok(Self {
             sock,
             iface: iface.to_string(),
+            kernel_drops: 0,
+            pending: None,
         })
     }
 
@@ -97,32 +123,35 @@ impl Bus for SocketCanBus {
 
     fn recv(&mut self, deadline: Instant) -> Result<Option<Frame>, BusError> {
         loop {
-            let left = deadline.saturating_duration_since(Instant::now());
-            // poll() counts whole milliseconds; round up so that a short
-            // remainder sleeps instead of spinning.
-            let wait = Duration::from_millis(left.as_micros().div_ceil(1000) as u64);
-            let frame = match self.sock.read_frame_timeout(wait) {
-                Ok(f) => f,
-                Err(e) if e.kind() == io::ErrorKind::TimedOut => {
-                    if Instant::now() >= deadline {
-                        return Ok(None);
-                    }
-                    continue;
-                }
-                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-                Err(e) => return Err(self.io(e)),
-            };
-            match frame {
-                CanFrame::Data(d) => {
-                    if let Id::Standard(id) = d.id() {
-                        // Cannot fail: the id is 11 bits, the data <= 8 bytes.
-                        if let Ok(f) = Frame::new(id.as_raw(), d.data()) {
-                            return Ok(Some(f));
+            let received = match self.pending.take() {
+                Some(r) => r,
+                None => {
+                    let left = deadline.saturating_duration_since(Instant::now());
+                    // poll() counts whole milliseconds; round up so that a
+                    // short remainder sleeps instead of spinning.
+                    let wait = Duration::from_millis(left.as_micros().div_ceil(1000) as u64);
+                    let Some((received, drops)) = self.read(wait).map_err(|e| self.io(e))? else {
+                        if Instant::now() >= deadline {
+                            return Ok(None);
                         }
+                        continue;
+                    };
+                    let dropped = drops.wrapping_sub(self.kernel_drops);
+                    if dropped > 0 {
+                        self.kernel_drops = drops;
+                        self.pending = Some(received);
+                        return Err(BusError::RxDropped {
+                            iface: self.iface.clone(),
+                            dropped,
+                        });
                     }
+                    received
                 }
-                CanFrame::Remote(_) => {}
-                CanFrame::Error(e) => {
+            };
+            match received {
+                Received::Data(f) => return Ok(Some(f)),
+                Received::Other => {}
+                Received::Error(e) => {
                     let iface = self.iface.clone();
                     if e.error_bits() & CAN_ERR_BUSOFF != 0 {
                         return Err(BusError::BusOff { iface });
@@ -135,4 +164,62 @@ impl Bus for SocketCanBus {
             }
         }
     }
+}
+
+impl SocketCanBus {
+    /// One frame and the kernel's drop count read with it, waiting up to
+    /// `wait`; `None` when none came (or a signal interrupted the wait).
+    /// The count comes with each frame as it stood when the frame was
+    /// queued, so drops show with the first frame queued after them.
+    fn read(&self, wait: Duration) -> io::Result<Option<(Received, u32)>> {
+        let fd = self.sock.as_fd();
+        let timeout = PollTimeout::try_from(wait).unwrap_or(PollTimeout::MAX);
+        match poll(&mut [PollFd::new(fd, PollFlags::POLLIN)], timeout) {
+            Ok(0) | Err(Errno::EINTR) => return Ok(None),
+            Ok(_) => {}
+            Err(e) => return Err(e.into()),
+        }
+        let mut buf = [0u8; CAN_MTU];
+        let mut space = nix::cmsg_space!(u32);
+        let (bytes, drops) = {
+            let mut iov = [IoSliceMut::new(&mut buf)];
+            let msg = match recvmsg::<()>(
+                fd.as_raw_fd(),
+                &mut iov,
+                Some(&mut space),
+                MsgFlags::MSG_DONTWAIT,
+            ) {
+                Ok(msg) => msg,
+                Err(Errno::EAGAIN | Errno::EINTR) => return Ok(None),
+                Err(e) => return Err(e.into()),
+            };
+            let drops = msg.cmsgs()?.fold(self.kernel_drops, |d, c| match c {
+                ControlMessageOwned::RxqOvfl(n) => n,
+                _ => d,
+            });
+            (msg.bytes, drops)
+        };
+        if bytes != CAN_MTU {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!("read {bytes} bytes where a CAN frame has {CAN_MTU}"),
+            ));
+        }
+        Ok(Some((decode(&buf), drops)))
+    }
+}
+
+/// A `struct can_frame` read from the socket, decoded.
+fn decode(buf: &[u8; CAN_MTU]) -> Received {
+    let id = u32::from_ne_bytes([buf[0], buf[1], buf[2], buf[3]]);
+    let data = &buf[8..8 + usize::from(buf[4]).min(8)];
+    if id & CAN_ERR_FLAG != 0 {
+        // Cannot fail: at most 8 data bytes.
+        return CanErrorFrame::new_error(id, data).map_or(Received::Other, Received::Error);
+    }
+    if id & (CAN_EFF_FLAG | CAN_RTR_FLAG) != 0 {
+        return Received::Other;
+    }
+    // Cannot fail: the id is 11 bits, the data at most 8 bytes.
+    Frame::new((id & CAN_SFF_MASK) as u16, data).map_or(Received::Other, Received::Data)
 }

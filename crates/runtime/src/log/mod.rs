@@ -115,7 +115,9 @@ pub enum Event {
         joint: usize,
         count: usize,
     },
-    /// An error frame that is not a fault (text made by the bus layer).
+    /// A bus error that is not a fault: an error frame, or frames the
+    /// kernel dropped from the socket's full receive queue (text made by
+    /// the bus layer).
     BusWarning {
         text: String,
     },
