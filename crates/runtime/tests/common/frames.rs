@@ -166,19 +166,12 @@ pub fn assert_log_holds_the_bus(map: &BusMap, log: &LogContents, seen: &[Seen]) 
             j.name
         );
     }
-    let reply_ids = map.reply_ids();
+    let command_ids = map.command_ids();
     let last_command = seen
         .iter()
-        .rposition(|s| {
-            map.joints
-                .iter()
-                .any(|j| u16::from(j.can_id) == s.frame.id())
-        })
+        .rposition(|s| command_ids.contains(&s.frame.id()))
         .expect("the runtime sent something");
-    let before_last_command = seen[..last_command]
-        .iter()
-        .filter(|s| reply_ids.contains(&s.frame.id()))
-        .count();
+    let before_last_command = replies(map, &seen[..last_command]).len();
     let on_bus: Vec<String> = replies(map, seen).iter().map(|f| hex(f.data())).collect();
     let in_log: Vec<String> = log
         .topic("/feedback")
