@@ -33,7 +33,7 @@
 //! runs against the exact new matrix, so the update changes how the
 //! solution is found, not which solution.
 
-use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use nalgebra::{DMatrix, DVector};
 
 use super::super::factor::{Inertia, SymmetricFactor};
 use super::super::pattern::JacobianPattern;
@@ -205,21 +205,7 @@ impl KktSystem {
             }
         }
         let s = (&s + s.transpose()) * 0.5;
-        let eigen = SymmetricEigen::new(s.clone());
-        let size = eigen.eigenvalues.amax().max(f64::MIN_POSITIVE);
-        let positive = eigen
-            .eigenvalues
-            .iter()
-            .filter(|&&e| e > 1e-14 * size)
-            .count();
-        let negative = eigen
-            .eigenvalues
-            .iter()
-            .filter(|&&e| e < -1e-14 * size)
-            .count();
-        if positive + negative < 2 * k {
-            return None;
-        }
+        let (positive, negative) = pivoted_inertia(s.clone())?;
         let border = Border {
             changed,
             gh,
@@ -228,6 +214,77 @@ impl KktSystem {
         };
         Some((border, (positive, negative)))
     }
+}
+
+/// The inertia `(positive, negative)` of a symmetric matrix by a
+/// symmetric elimination with Bunch and Parlett's complete pivoting, or
+/// `None` when a zero block is left (singular).
+///
+/// Not by eigenvalues: the Schur complement `S` is graded. A row active in
+/// `F` and dropped in `G` puts entries of the scale of `1 / delta_c` into
+/// it (1e9 to 1e12 on the gait), while the twin of an active row added in
+/// `G` gives it an eigenvalue of the scale of `delta_c`. A symmetric
+/// eigensolver is accurate to about `1e-16` of the largest eigenvalue, so
+/// the small one came out at noise level, or as exactly zero, and the
+/// update was refused for a full factorisation (62 of the 555 LDL^T of
+/// seeds 1-20, each of which then found the expected inertia). Eliminating
+/// the largest pivots first leaves the small ones their own scale.
+fn pivoted_inertia(mut a: DMatrix<f64>) -> Option<(usize, usize)> {
+    // Bunch and Parlett's ratio: a 2x2 pivot only when every diagonal
+    // entry is below `ALPHA` times the largest off-diagonal one, which
+    // makes the block's determinant negative (one eigenvalue of each sign).
+    const ALPHA: f64 = 0.640_388_203_202_208; // (1 + sqrt 17) / 8
+    let mut left: Vec<usize> = (0..a.nrows()).collect();
+    let (mut positive, mut negative) = (0, 0);
+    while !left.is_empty() {
+        let (mut diag, mut diag_at) = (0.0f64, left[0]);
+        let (mut off, mut off_at) = (0.0f64, (left[0], left[0]));
+        for (x, &i) in left.iter().enumerate() {
+            if a[(i, i)].abs() > diag {
+                (diag, diag_at) = (a[(i, i)].abs(), i);
+            }
+            for &j in &left[x + 1..] {
+                if a[(i, j)].abs() > off {
+                    (off, off_at) = (a[(i, j)].abs(), (i, j));
+                }
+            }
+        }
+        if !(diag > 0.0 || off > 0.0) {
+            return None;
+        }
+        if diag >= ALPHA * off {
+            let p = diag_at;
+            let pivot = a[(p, p)];
+            if pivot > 0.0 {
+                positive += 1;
+            } else {
+                negative += 1;
+            }
+            left.retain(|&i| i != p);
+            for &i in &left {
+                let f = a[(i, p)] / pivot;
+                for &j in &left {
+                    a[(i, j)] -= f * a[(p, j)];
+                }
+            }
+        } else {
+            let (p, q) = off_at;
+            let (app, apq, aqq) = (a[(p, p)], a[(p, q)], a[(q, q)]);
+            let det = app * aqq - apq * apq;
+            positive += 1;
+            negative += 1;
+            left.retain(|&i| i != p && i != q);
+            for &i in &left {
+                // [a_ip a_iq] times the block's inverse.
+                let fp = (a[(i, p)] * aqq - a[(i, q)] * apq) / det;
+                let fq = (a[(i, q)] * app - a[(i, p)] * apq) / det;
+                for &j in &left {
+                    a[(i, j)] -= fp * a[(p, j)] + fq * a[(q, j)];
+                }
+            }
+        }
+    }
+    Some((positive, negative))
 }
 
 impl Border {
@@ -371,6 +428,67 @@ mod tests {
         }
         assert!(updates >= 40, "only {updates} updates applied");
         assert!(wrong_inertia_seen, "no case had the wrong inertia");
+    }
+
+    /// Nearly dependent active rows on both sides of an update (as the
+    /// gait's symmetry makes them): dropping one of a nearly dependent
+    /// pair puts entries of the scale of `1 / delta_c` into `S`, adding
+    /// the twin of an active row an eigenvalue of the scale of `delta_c`.
+    /// The update still applies, with the inertia and the solution of a
+    /// factorisation of the new matrix.
+    #[test]
+    fn an_update_between_nearly_dependent_rows_applies() {
+        let mut numbers = Numbers(0x9e37_79b9_7f4a_7c15);
+        let (mut updated, jac, w, mut j) = system(&mut numbers, 0.0);
+        let twin = |j: &mut Vec<f64>, of: usize, row: usize, numbers: &mut Numbers| {
+            for c in 0..N {
+                j[row * N + c] = j[of * N + c] + 1e-7 * numbers.next();
+            }
+        };
+        twin(&mut j, 0, 1, &mut numbers);
+        twin(&mut j, 2, 3, &mut numbers);
+        let (mut fresh, ..) = system(&mut Numbers(1), 0.0);
+        let rows = |on: &[usize]| ActiveSet {
+            rows: (0..M)
+                .map(|i| {
+                    if on.contains(&i) {
+                        Active::Equal
+                    } else {
+                        Active::No
+                    }
+                })
+                .collect(),
+            vars: vec![Active::No; N],
+        };
+        let (before, after) = (rows(&[0, 1, 2]), rows(&[0, 2, 3]));
+        updated.factor(&w, &j, &jac, &before).unwrap();
+        let inertia = updated
+            .update_active_set(&jac, &after, N + M)
+            .expect("the update applies");
+        let full = fresh.factor(&w, &j, &jac, &after).unwrap();
+        assert_eq!(
+            (inertia.positive, inertia.negative),
+            (full.positive, full.negative)
+        );
+        assert_eq!((full.positive, full.negative), fresh.expected_inertia());
+        let g: Vec<f64> = (0..N).map(|_| numbers.next()).collect();
+        // Targets the twins can meet together: the twin's row times a
+        // point, the rows at that point.
+        let point: Vec<f64> = (0..N).map(|_| numbers.next()).collect();
+        let r: Vec<f64> = (0..M)
+            .map(|i| (0..N).map(|c| j[i * N + c] * point[c]).sum())
+            .collect();
+        let t = vec![0.0; N];
+        let a = updated.solve(&g, &r, &t, &jac, None).unwrap();
+        let b = fresh.solve(&g, &r, &t, &jac, None).unwrap();
+        for (p, q) in a.d.iter().zip(&b.d) {
+            assert!(
+                (p - q).abs() <= 1e-6 * (1.0 + q.abs()),
+                "{:?} against {:?}",
+                a.d,
+                b.d
+            );
+        }
     }
 
     /// More changes than allowed: no update, and the caller factors again.
