@@ -414,18 +414,37 @@ fn supernodal_ldlt_solve(s: &SymbolicSupernodalCholesky<usize>, l: &[f64], y: &m
             &l[val_ptr[k]..val_ptr[k + 1]],
         )
     };
+    // The rows below a supernode's diagonal block, gathered: a supernode
+    // wider than one column updates (forward) or reads (backward) them
+    // once per column, and the gathered copy makes each column's pass a
+    // contiguous, vectorisable loop instead of an indexed one per entry
+    // (the default gait's solves: 596 to 381 million instructions,
+    // callgrind).
+    let mut below = vec![0.0; y.len()];
     // L z = y, then D.
     for k in 0..s.n_supernodes() {
         let (start, width, pattern, values) = block(k);
         let height = width + pattern.len();
-        for j in 0..width {
-            let col = &values[j * height..(j + 1) * height];
-            let yj = y[start + j];
-            for i in j + 1..width {
-                y[start + i] -= col[i] * yj;
-            }
-            for (&r, &v) in pattern.iter().zip(&col[width..]) {
+        if width == 1 {
+            let yj = y[start];
+            for (&r, &v) in pattern.iter().zip(&values[1..]) {
                 y[r] -= v * yj;
+            }
+        } else {
+            let below = &mut below[..pattern.len()];
+            below.fill(0.0);
+            for j in 0..width {
+                let col = &values[j * height..(j + 1) * height];
+                let yj = y[start + j];
+                for i in j + 1..width {
+                    y[start + i] -= col[i] * yj;
+                }
+                for (b, &v) in below.iter_mut().zip(&col[width..]) {
+                    *b += v * yj;
+                }
+            }
+            for (&r, &b) in pattern.iter().zip(below.iter()) {
+                y[r] -= b;
             }
         }
         for j in 0..width {
@@ -436,15 +455,39 @@ fn supernodal_ldlt_solve(s: &SymbolicSupernodalCholesky<usize>, l: &[f64], y: &m
     for k in (0..s.n_supernodes()).rev() {
         let (start, width, pattern, values) = block(k);
         let height = width + pattern.len();
+        if width == 1 {
+            y[start] -= gathered_dot(pattern, &values[1..], y);
+            continue;
+        }
+        let below = &mut below[..pattern.len()];
+        for (b, &r) in below.iter_mut().zip(pattern) {
+            *b = y[r];
+        }
         for j in (0..width).rev() {
             let col = &values[j * height..(j + 1) * height];
-            let mut acc = y[start + j] - gathered_dot(pattern, &col[width..], y);
+            let mut acc = y[start + j] - dense_dot(&col[width..], below);
             for i in j + 1..width {
                 acc -= col[i] * y[start + i];
             }
             y[start + j] = acc;
         }
     }
+}
+
+/// `sum_k a[k] * b[k]` in four independent sums (see [`gathered_dot`]).
+fn dense_dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut sums = [0.0; 4];
+    let (a_chunks, b_chunks) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (a_rest, b_rest) = (a_chunks.remainder(), b_chunks.remainder());
+    for (x, y) in a_chunks.zip(b_chunks) {
+        for k in 0..4 {
+            sums[k] += x[k] * y[k];
+        }
+    }
+    for (&x, &y) in a_rest.iter().zip(b_rest) {
+        sums[0] += x * y;
+    }
+    (sums[0] + sums[1]) + (sums[2] + sums[3])
 }
 
 /// `sum_k values[k] * y[rows[k]]` in four independent sums: one running
