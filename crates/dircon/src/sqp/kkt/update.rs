@@ -226,9 +226,11 @@ impl KktSystem {
 /// `G` gives it an eigenvalue of the scale of `delta_c`. A symmetric
 /// eigensolver is accurate to about `1e-16` of the largest eigenvalue, so
 /// the small one came out at noise level, or as exactly zero, and the
-/// update was refused for a full factorisation (62 of the 555 LDL^T of
-/// seeds 1-20, each of which then found the expected inertia). Eliminating
-/// the largest pivots first leaves the small ones their own scale.
+/// update was refused for a full factorisation. Seeds 1-20 took 555
+/// LDL^T that way and take 493 now, in the same iterations; the default
+/// gait's refused updates, traced, all factored with the expected
+/// inertia. Eliminating the largest pivots first leaves the small ones
+/// their own scale.
 fn pivoted_inertia(mut a: DMatrix<f64>) -> Option<(usize, usize)> {
     // Bunch and Parlett's ratio: a 2x2 pivot only when every diagonal
     // entry is below `ALPHA` times the largest off-diagonal one, which
@@ -472,8 +474,8 @@ mod tests {
         );
         assert_eq!((full.positive, full.negative), fresh.expected_inertia());
         let g: Vec<f64> = (0..N).map(|_| numbers.next()).collect();
-        // Targets the twins can meet together: the twin's row times a
-        // point, the rows at that point.
+        // Targets that every row meets at one point, so that the twins'
+        // targets are consistent.
         let point: Vec<f64> = (0..N).map(|_| numbers.next()).collect();
         let r: Vec<f64> = (0..M)
             .map(|i| (0..N).map(|c| j[i * N + c] * point[c]).sum())
