@@ -146,20 +146,24 @@ pub(crate) fn solve_eqp(
             refactor = false;
             let q = &data.qp;
             let (r, t) = targets(s, &active, q.z, q.c, q.con_lower, q.con_upper);
-            let solved = kkt.solve(q.grad, &r, &t, &s.jac, Some(data.lambda));
-            if let Some(sol) = &solved {
-                s.jac.times(q.jac, &sol.d, &mut lin);
-            }
-            match solved {
-                Some(sol) if active_rows_satisfied(s, q, &active, &lin) => break sol,
-                // Through a Schur-complement update the solve can lose
-                // accuracy that the factor of the matrix itself has.
-                _ if updated => {
+            // Through a Schur-complement update a solve can lose accuracy
+            // that the factor of the matrix itself has: one that fails or
+            // misses the active rows is tried again on a new factor.
+            let sol = match kkt.solve(q.grad, &r, &t, &s.jac, Some(data.lambda)) {
+                Some(sol) => sol,
+                None if updated => {
                     refactor = true;
                     continue;
                 }
                 None => return Err(EqpFailure::Solve),
-                Some(_) => {}
+            };
+            s.jac.times(q.jac, &sol.d, &mut lin);
+            if active_rows_satisfied(s, q, &active, &lin) {
+                break sol;
+            }
+            if updated {
+                refactor = true;
+                continue;
             }
             if !kkt.tighten_row_regularization() {
                 return Err(EqpFailure::ActiveRows);

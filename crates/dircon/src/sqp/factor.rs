@@ -82,6 +82,9 @@ pub(crate) struct SymmetricFactor {
     /// The right-hand sides of a solve in the factor's order
     /// (column-major).
     permuted: Vec<f64>,
+    /// The one-column solve's copy of a wide supernode's rows below its
+    /// diagonal block (see [`supernodal_ldlt_solve`]).
+    below: Vec<f64>,
     kind: Kind,
 }
 
@@ -177,6 +180,7 @@ impl SymmetricFactor {
             work,
             work_columns: 1,
             permuted: vec![0.0; n],
+            below: vec![0.0; n],
             kind: Kind::None,
         })
     }
@@ -307,7 +311,7 @@ impl SymmetricFactor {
                 y.iter_mut()
                     .zip(&self.fwd)
                     .for_each(|(yi, &f)| *yi = rhs[f]);
-                supernodal_ldlt_solve(s, &self.l_values, y);
+                supernodal_ldlt_solve(s, &self.l_values, y, &mut self.below);
                 rhs.iter_mut().zip(&self.inv).for_each(|(x, &i)| *x = y[i]);
                 true
             }
@@ -402,7 +406,19 @@ fn transpose(a: &CscPattern) -> (CscPattern, Vec<usize>) {
 /// storage (each supernode a column-major block: the unit lower triangle
 /// with `D` on its diagonal on top, the rows of its pattern below) do the
 /// same arithmetic, each column's value held in a register.
-fn supernodal_ldlt_solve(s: &SymbolicSupernodalCholesky<usize>, l: &[f64], y: &mut [f64]) {
+///
+/// `below` (at least `y`'s length) holds a wide supernode's rows below its
+/// diagonal block, gathered: such a supernode updates (forward) or reads
+/// (backward) them once per column, and the gathered copy makes each
+/// column's pass a contiguous, vectorisable loop instead of an indexed one
+/// per entry (the default gait's solves: 596 to 381 million instructions,
+/// callgrind).
+fn supernodal_ldlt_solve(
+    s: &SymbolicSupernodalCholesky<usize>,
+    l: &[f64],
+    y: &mut [f64],
+    below: &mut [f64],
+) {
     let (begin, end) = (s.supernode_begin(), s.supernode_end());
     let (row_ptr, val_ptr, rows) = (s.col_ptr_for_row_idx(), s.col_ptr_for_val(), s.row_idx());
     let block = |k: usize| {
@@ -414,13 +430,6 @@ fn supernodal_ldlt_solve(s: &SymbolicSupernodalCholesky<usize>, l: &[f64], y: &m
             &l[val_ptr[k]..val_ptr[k + 1]],
         )
     };
-    // The rows below a supernode's diagonal block, gathered: a supernode
-    // wider than one column updates (forward) or reads (backward) them
-    // once per column, and the gathered copy makes each column's pass a
-    // contiguous, vectorisable loop instead of an indexed one per entry
-    // (the default gait's solves: 596 to 381 million instructions,
-    // callgrind).
-    let mut below = vec![0.0; y.len()];
     // L z = y, then D.
     for k in 0..s.n_supernodes() {
         let (start, width, pattern, values) = block(k);
@@ -474,7 +483,10 @@ fn supernodal_ldlt_solve(s: &SymbolicSupernodalCholesky<usize>, l: &[f64], y: &m
     }
 }
 
-/// `sum_k a[k] * b[k]` in four independent sums (see [`gathered_dot`]).
+/// `sum_k a[k] * b[k]` in four independent sums, as [`gathered_dot`]
+/// (one generic helper over an index closure for both cost the solves a
+/// fifth more instructions, callgrind: the slices' chunks drop the
+/// bounds checks).
 fn dense_dot(a: &[f64], b: &[f64]) -> f64 {
     let mut sums = [0.0; 4];
     let (a_chunks, b_chunks) = (a.chunks_exact(4), b.chunks_exact(4));
