@@ -116,6 +116,77 @@ fn jacobian_and_hessian_match_finite_differences() {
     }
 }
 
+/// The planar biped's dynamics and collocation blocks take more seeds than
+/// one dual pass holds, so their velocity curvature comes from the closed
+/// form of `dynamics::rnea_velocity_hessian` (the hopper's fit one pass):
+/// the Hessian's columns of one knot's positions and velocities, which
+/// those blocks read, against differences of the Lagrangian's gradient.
+#[test]
+fn the_bipeds_velocity_curvature_matches_finite_differences() {
+    use dircon::gait::*;
+    let model = planar_model(include_str!("../../../models/biped.urdf")).unwrap();
+    let gait = GaitProblem::new(&model, GaitKind::Symmetric, GaitConfig::default()).unwrap();
+    let problem = Dircon::new(&model, gait.spec.clone()).unwrap();
+    let mut z = gait.walking_guess(&model, &problem).unwrap();
+    let mut rng = StdRng::seed_from_u64(8);
+    for x in z.iter_mut() {
+        *x += rng.random_range(-0.05..0.05);
+    }
+    let mut nlp = DirconNlp::new(problem);
+    nlp.curvature = Curvature::Exact;
+    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+    let mu: Vec<f64> = (0..m).map(|_| rng.random_range(-2.0..2.0)).collect();
+    let s = nlp.hessian_structure().unwrap();
+    let mut vals = vec![0.0; s.len()];
+    nlp.hessian_values(&z, 0.0, &mu, &mut vals);
+    let mut hess = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for (&(r, c), v) in s.iter().zip(vals) {
+        hess[(r, c)] += v;
+        if r != c {
+            hess[(c, r)] += v;
+        }
+    }
+    let jac = nlp.jacobian_structure();
+    let mut jac_values = vec![0.0; jac.len()];
+    let mut jt_mu = |nlp: &mut DirconNlp, z: &[f64]| -> Vec<f64> {
+        nlp.jacobian_values(z, &mut jac_values);
+        let mut g = vec![0.0; n];
+        for (&(r, c), v) in jac.iter().zip(&jac_values) {
+            g[c] += v * mu[r];
+        }
+        g
+    };
+    let columns: Vec<usize> = (0..n)
+        .filter(|&c| {
+            let name = nlp.variable_name(c).unwrap();
+            name.starts_with("q[mode 1][knot 4]") || name.starts_with("v[mode 1][knot 4]")
+        })
+        .collect();
+    assert_eq!(columns.len(), 18);
+    let h = 1e-6;
+    let mut worst: f64 = 0.0;
+    for &c in &columns {
+        let (mut zp, mut zm) = (z.clone(), z.clone());
+        zp[c] += h;
+        zm[c] -= h;
+        let (gp, gm) = (jt_mu(&mut nlp, &zp), jt_mu(&mut nlp, &zm));
+        for r in 0..n {
+            let fd = (gp[r] - gm[r]) / (2.0 * h);
+            let err = (fd - hess[(r, c)]).abs() / (1.0 + fd.abs());
+            worst = worst.max(err);
+            assert!(
+                err < 1e-5,
+                "H[{}, {}]: {} vs fd {}",
+                nlp.variable_name(r).unwrap(),
+                nlp.variable_name(c).unwrap(),
+                hess[(r, c)],
+                fd
+            );
+        }
+    }
+    eprintln!("biped hessian: worst relative error {worst:.1e}");
+}
+
 /// The Hessian values at `(z, mu)` under `curvature`, and the convex
 /// stand-in that follows them, if any.
 fn hessians(

@@ -2,7 +2,7 @@
 //! overwritten by every call so that no algorithm allocates.
 
 use crate::model::Model;
-use crate::spatial::{Force, InertiaAtOrigin, Motion, Scalar, Se3};
+use crate::spatial::{Force, Inertia, InertiaAtOrigin, Motion, Scalar, Se3};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
 /// Per-call results and scratch space, sized for one model.
@@ -50,6 +50,9 @@ pub struct Data<T> {
     pub dtau_dq: DMatrix<T>,
     pub dtau_dv: DMatrix<T>,
     pub dtau_da: DMatrix<T>,
+    /// `d2 (mu . tau) / dv2` of the last
+    /// [`rnea_velocity_hessian`](crate::rnea_velocity_hessian).
+    pub velocity_hessian: DMatrix<T>,
     pub(crate) deriv: DerivativeWorkspace<T>,
 }
 
@@ -70,6 +73,16 @@ pub(crate) struct DerivativeWorkspace<T> {
     pub bts: Vec<Vector6<T>>,
     /// Joints are in depth-first order: joint `i`'s subtree is `i..end[i]`.
     pub subtree_end: Vec<usize>,
+    /// The velocity Hessian's pass: each body's world inertia, its
+    /// velocity with the joints moving at `mu`, the momenta of those
+    /// velocities summed over its subtree, and per column on the path to
+    /// the body being visited, `W x s` and `I s`.
+    pub world_inertia: Vec<Inertia<T>>,
+    pub mu_velocity: Vec<Motion<T>>,
+    pub mu_momentum: Vec<Force<T>>,
+    pub path: Vec<usize>,
+    pub path_cross: Vec<Motion<T>>,
+    pub path_momentum: Vec<Force<T>>,
 }
 
 impl<T: Scalar> Data<T> {
@@ -100,6 +113,7 @@ impl<T: Scalar> Data<T> {
             dtau_dq: DMatrix::zeros(model.nv, model.nv),
             dtau_dv: DMatrix::zeros(model.nv, model.nv),
             dtau_da: DMatrix::zeros(model.nv, model.nv),
+            velocity_hessian: DMatrix::zeros(model.nv, model.nv),
             deriv: DerivativeWorkspace {
                 ov: vec![Motion::zero(); n],
                 oa: vec![Motion::zero(); n],
@@ -110,6 +124,12 @@ impl<T: Scalar> Data<T> {
                 ys: vec![Vector6::zeros(); model.nv],
                 bts: vec![Vector6::zeros(); model.nv],
                 subtree_end: subtree_ends(model),
+                world_inertia: vec![Inertia::zero(); n],
+                mu_velocity: vec![Motion::zero(); n],
+                mu_momentum: vec![Force::zero(); n],
+                path: Vec::with_capacity(model.nv),
+                path_cross: vec![Motion::zero(); model.nv],
+                path_momentum: vec![Force::zero(); model.nv],
             },
         }
     }

@@ -209,6 +209,17 @@ impl Block {
         }
     }
 
+    /// The first of the `nv` rows that hold inverse dynamics, for the
+    /// blocks whose rows are otherwise affine in `v` (so that those rows
+    /// carry all their curvature in `v`).
+    pub fn dynamics_rows(&self) -> Option<usize> {
+        match self.kind {
+            BlockKind::Dynamics | BlockKind::Impact => Some(0),
+            BlockKind::Collocation => Some(self.dims.nv),
+            BlockKind::Contact | BlockKind::FrameBound { .. } => None,
+        }
+    }
+
     /// The rows and their Jacobian `R = dr/dy`, from one evaluation.
     pub fn rows_at<T: Scalar>(
         &self,

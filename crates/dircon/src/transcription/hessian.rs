@@ -7,12 +7,14 @@
 //! quadratic in `v` (rigid-body dynamics and point kinematics are), so:
 //! - the columns of the `q` seeds come from dual numbers seeded along
 //!   them, run through the analytic first derivatives;
-//! - the columns of the `v` seeds from differences of the `f64` first
-//!   derivatives at `v` and `v + e_j`, exact because every derivative but
-//!   the `q` ones is affine in `v` (the `q` rows of those columns are the
-//!   `q` columns' by symmetry). One `f64` evaluation costs a tenth of a
-//!   dual pass of nine directions: the dynamics and collocation blocks
-//!   went from two dual passes to one.
+//! - the columns of the `v` seeds of the dynamics, collocation and impact
+//!   blocks from the closed-form Hessian of `mu . RNEA` in `v`
+//!   ([`dynamics::rnea_velocity_hessian`]): inverse dynamics is their only
+//!   curvature in `v`, and it is quadratic there (the `q` rows of those
+//!   columns are the `q` columns' by symmetry). Before, differences of
+//!   the `f64` first derivatives at `v` and `v + e_j` gave the same
+//!   columns at the cost of `nv` derivative passes, as much as the dual
+//!   pass itself.
 //!
 //! Only the seeds whose Hessian row is not identically zero are run. On
 //! the gait a foot's height depends on the base pitch and that leg's three
@@ -26,8 +28,9 @@ use super::point::PointEval;
 use super::problem::{Dircon, HESSIAN_CHUNK, HessianDual};
 use nalgebra::{DMatrix, DVector};
 
-/// One Hessian thread's evaluators: over dual numbers for the `q` seeds,
-/// over `f64` for the `v` differences.
+/// One Hessian thread's evaluators: over dual numbers for the seeds'
+/// passes, over `f64` for the blocks' values and the closed-form
+/// velocity columns.
 pub(crate) struct HessianWorkspace {
     pub dual: PointEval<HessianDual>,
     pub real: PointEval<f64>,
@@ -82,17 +85,21 @@ impl Dircon {
         let (y_re, nv) = (&ev.y[..], block.dims.nv);
         let ny = y_re.len();
         let mut hy = DMatrix::<f64>::zeros(ny, ny);
-        // Seeds that fit one dual pass all take it (the differences would
-        // only add evaluations).
-        let (q_seeds, v_seeds): (Vec<usize>, Vec<usize>) = if seeds.len() <= HESSIAN_CHUNK {
-            (seeds.to_vec(), Vec::new())
-        } else {
-            seeds.iter().partition(|&&s| s < nv)
+        // Seeds that fit one dual pass all take it. Past that, a block whose
+        // only curvature in `v` is inverse dynamics' takes its velocity
+        // block in closed form and dual passes over the positions only;
+        // any other block dual passes over all its seeds.
+        let closed_form = block
+            .dynamics_rows()
+            .filter(|_| seeds.len() > HESSIAN_CHUNK);
+        let dual_seeds: Vec<usize> = match closed_form {
+            Some(_) => seeds.iter().copied().filter(|&s| s < nv).collect(),
+            None => seeds.to_vec(),
         };
         let mut y: Vec<HessianDual> = y_re.iter().map(|&v| HessianDual::constant(v)).collect();
         let mut r = vec![HessianDual::constant(0.0); block.rows()];
         let mut jr = DMatrix::from_element(block.rows(), ny, HessianDual::constant(0.0));
-        for chunk in q_seeds.chunks(HESSIAN_CHUNK) {
+        for chunk in dual_seeds.chunks(HESSIAN_CHUNK) {
             for (yi, &v) in y.iter_mut().zip(y_re) {
                 *yi = HessianDual::constant(v);
             }
@@ -115,29 +122,24 @@ impl Dircon {
                 }
             }
         }
-        let mut y_shift = y_re.to_vec();
-        let mut r_shift = vec![0.0; block.rows()];
-        let mut jr_shift = DMatrix::<f64>::zeros(block.rows(), ny);
-        for &s in &v_seeds {
-            y_shift[s] = y_re[s] + 1.0;
-            let failed = block
-                .rows_at(&mut ws.real, &y_shift, &mut r_shift, &mut jr_shift)
-                .is_err();
-            y_shift[s] = y_re[s];
-            if failed {
+        if let Some(first) = closed_form {
+            if ws
+                .real
+                .velocity_hessian(&y_re[..nv], &mu[first..first + nv])
+                .is_err()
+            {
                 hy.fill(f64::NAN);
                 return hy;
             }
-            for j in 0..nv {
-                hy[(j, s)] = hy[(s, j)];
-            }
-            for j in nv..ny {
-                hy[(j, s)] = mu
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, m)| **m != 0.0)
-                    .map(|(row, m)| m * (jr_shift[(row, j)] - ev.jr[(row, j)]))
-                    .sum();
+            // A velocity seed's column: its positions' rows by symmetry,
+            // its velocities' from the closed form, and nothing else (the
+            // rows are affine in every other input).
+            let hvv = &ws.real.data.velocity_hessian;
+            for &s in seeds.iter().filter(|&&s| s >= nv) {
+                for j in 0..nv {
+                    hy[(j, s)] = hy[(s, j)];
+                    hy[(nv + j, s)] = hvv[(j, s - nv)];
+                }
             }
         }
         // Rows of the seeds from symmetry where the partner is unseeded;

@@ -88,6 +88,12 @@ impl<T: Scalar> PointEval<T> {
         Ok(())
     }
 
+    /// `d2 (mu . RNEA(q, v, a)) / dv2` into `self.data.velocity_hessian`:
+    /// the same for every `v`, `a` and gravity.
+    pub fn velocity_hessian(&mut self, q: &[T], mu: &[T]) -> dynamics::Result<()> {
+        dynamics::rnea_velocity_hessian(&self.model, &mut self.data, q, mu)
+    }
+
     /// Evaluates the dynamics at `(q, v, a)` with `forces` (entering as
     /// `- J^T f`) and velocity corrections `gamma` (as `J^T gamma`); the
     /// points they act at get their position and Jacobian.

@@ -11,6 +11,7 @@ mod kinematics;
 mod point_kinematics;
 mod rnea;
 mod rnea_derivatives;
+mod rnea_velocity_hessian;
 
 pub use aba::{aba, aba_with_forces};
 pub use center_of_mass::{center_of_mass, jacobian_center_of_mass};
@@ -23,3 +24,4 @@ pub use kinematics::{forward_kinematics, forward_kinematics_va};
 pub use point_kinematics::{PointKinematics, point_jacobian, point_kinematics};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_forces};
 pub use rnea_derivatives::rnea_derivatives;
+pub use rnea_velocity_hessian::rnea_velocity_hessian;
