@@ -37,8 +37,14 @@ use super::pattern::{
 };
 use super::qp::{Active, ActiveSet};
 
-/// Regularisation of active rows (in the equilibrated matrix).
-const DELTA_C: f64 = 1e-9;
+/// Regularisation of active rows (in the equilibrated matrix). Against
+/// 1e-9 (LDL^T factorisations counted with a print, 2026-12-24): the
+/// default gait 19 instead of 20, seeds 1-20 458 instead of 497 and seeds
+/// 21-40 543 instead of 599, in about the same iterations (229 and 253
+/// against 233 and 252), as fewer first solves miss nearly dependent
+/// active rows and need [`DELTA_C_TIGHT`]. 1e-11 gave 467 on seeds 1-20;
+/// 1e-12 took them 298 iterations.
+const DELTA_C: f64 = 1e-10;
 
 /// The tighter regularisation of [`KktSystem::tighten_row_regularization`].
 const DELTA_C_TIGHT: f64 = 1e-13;
@@ -301,8 +307,9 @@ impl KktSystem {
     /// Switches the next factorisations to a far smaller regularisation of
     /// the active rows; `false` if it already is. For active rows that are
     /// nearly dependent but consistent (the first QPs' active sets on the
-    /// gait): `D = 1e-9` leaves their residual near 1e-5, which refinement
-    /// cannot remove (measured), and the shortcut then gave up.
+    /// gait): `D = 1e-9` left their residual near 1e-5, which refinement
+    /// cannot remove (measured), and the shortcut then gave up; at the
+    /// default 1e-10 fewer solves, but still some, miss them.
     pub fn tighten_row_regularization(&mut self) -> bool {
         let loose = self.delta_c > DELTA_C_TIGHT;
         self.delta_c = DELTA_C_TIGHT;
