@@ -124,7 +124,7 @@ pub(crate) fn solve_eqp(
     let mut changes = 0;
     let mut delta = delta_start;
     let mut shift_trials = 0;
-    kkt.reset_row_regularization();
+    kkt.shortcut_row_regularization();
     // Whether the next solve needs a full factorisation (the first does,
     // and any after the regularisation changed).
     let mut refactor = true;

@@ -37,14 +37,22 @@ use super::pattern::{
 };
 use super::qp::{Active, ActiveSet};
 
-/// Regularisation of active rows (in the equilibrated matrix). Against
-/// 1e-9 (LDL^T factorisations counted with a print, 2026-12-24): the
-/// default gait 19 instead of 20, seeds 1-20 458 instead of 497 and seeds
-/// 21-40 543 instead of 599, in about the same iterations (229 and 253
-/// against 233 and 252), as fewer first solves miss nearly dependent
-/// active rows and need [`DELTA_C_TIGHT`]. 1e-11 gave 467 on seeds 1-20;
-/// 1e-12 took them 298 iterations.
-const DELTA_C: f64 = 1e-10;
+/// Regularisation of active rows (in the equilibrated matrix) for the
+/// least-change solves: the start's projection and the multiplier
+/// estimate, which only ask for a least-squares answer.
+const DELTA_C: f64 = 1e-9;
+
+/// Regularisation of active rows for the shortcut's solves, which must
+/// meet their active rows. Against `DELTA_C` (LDL^T factorisations counted
+/// with a print, 2026-12-24): the default gait 19 instead of 20, seeds 1-20
+/// 463 instead of 497 and seeds 21-40 556 instead of 599, in 229 and 252
+/// iterations against 233 and 252, as fewer first solves miss nearly
+/// dependent active rows and need [`DELTA_C_TIGHT`]. 1e-11 gave 467 on
+/// seeds 1-20; 1e-12 took them 298 iterations. Used for every solve (the
+/// least-change ones too), 1e-10 also moved the 2 m stride's projected
+/// start in its fourth digit, and telling that gait infeasible took 149
+/// iterations instead of 24.
+const DELTA_C_SHORTCUT: f64 = 1e-10;
 
 /// The tighter regularisation of [`KktSystem::tighten_row_regularization`].
 const DELTA_C_TIGHT: f64 = 1e-13;
@@ -309,16 +317,21 @@ impl KktSystem {
     /// nearly dependent but consistent (the first QPs' active sets on the
     /// gait): `D = 1e-9` left their residual near 1e-5, which refinement
     /// cannot remove (measured), and the shortcut then gave up; at the
-    /// default 1e-10 fewer solves, but still some, miss them.
+    /// shortcut's 1e-10 fewer solves, but still some, miss them.
     pub fn tighten_row_regularization(&mut self) -> bool {
         let loose = self.delta_c > DELTA_C_TIGHT;
         self.delta_c = DELTA_C_TIGHT;
         loose
     }
 
-    /// Back to the default regularisation of the active rows.
+    /// The least-change solves' regularisation of the active rows.
     pub fn reset_row_regularization(&mut self) {
         self.delta_c = DELTA_C;
+    }
+
+    /// The shortcut's regularisation of the active rows.
+    pub fn shortcut_row_regularization(&mut self) {
+        self.delta_c = DELTA_C_SHORTCUT;
     }
 
     /// Expected inertia for a well-posed system.

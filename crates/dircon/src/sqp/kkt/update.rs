@@ -463,6 +463,9 @@ mod tests {
             vars: vec![Active::No; N],
         };
         let (before, after) = (rows(&[0, 1, 2]), rows(&[0, 2, 3]));
+        // The shortcut's regularisation, under which it updates.
+        updated.shortcut_row_regularization();
+        fresh.shortcut_row_regularization();
         updated.factor(&w, &j, &jac, &before).unwrap();
         let inertia = updated
             .update_active_set(&jac, &after, N + M)
@@ -485,7 +488,7 @@ mod tests {
         let b = fresh.solve(&g, &r, &t, &jac, None).unwrap();
         // The twins leave the regularised matrix a condition of the order
         // of `1 / delta_c`, so two factorisations of it agree only so far
-        // (3e-5 at the regularisation of 1e-10; a wrong update is off by
+        // (3e-5 at the shortcut's regularisation of 1e-10; a wrong update is off by
         // the size of the step).
         for (p, q) in a.d.iter().zip(&b.d) {
             assert!(
