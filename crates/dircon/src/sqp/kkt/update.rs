@@ -488,8 +488,8 @@ mod tests {
         let b = fresh.solve(&g, &r, &t, &jac, None).unwrap();
         // The twins leave the regularised matrix a condition of the order
         // of `1 / delta_c`, so two factorisations of it agree only so far
-        // (3e-5 at the shortcut's regularisation of 1e-10; a wrong update is off by
-        // the size of the step).
+        // (3e-5 at the shortcut's regularisation of 1e-10; a wrong update
+        // is off by the size of the step).
         for (p, q) in a.d.iter().zip(&b.d) {
             assert!(
                 (p - q).abs() <= 1e-4 * (1.0 + q.abs()),
