@@ -74,44 +74,8 @@ fn jacobian_and_hessian_match_finite_differences() {
 
         // Hessian of sigma f + mu^T c against differences of its gradient.
         let mu: Vec<f64> = (0..m).map(|_| rng.random_range(-2.0..2.0)).collect();
-        let sigma = 0.7;
-        let s = nlp.hessian_structure().unwrap();
-        let mut vals = vec![0.0; s.len()];
-        nlp.hessian_values(&z, sigma, &mu, &mut vals);
-        let mut hess = nalgebra::DMatrix::<f64>::zeros(n, n);
-        for (&(r, c), v) in s.iter().zip(vals) {
-            hess[(r, c)] += v;
-            if r != c {
-                hess[(c, r)] += v;
-            }
-        }
-        let grad_l = |nlp: &mut DirconNlp, z: &[f64]| -> nalgebra::DVector<f64> {
-            let mut g = vec![0.0; n];
-            nlp.gradient(z, &mut g);
-            let j = dense_jacobian(nlp, z);
-            nalgebra::DVector::from_vec(g) * sigma
-                + j.transpose() * nalgebra::DVector::from_vec(mu.clone())
-        };
-        let mut worst: f64 = 0.0;
-        for c in 0..n {
-            let (mut zp, mut zm) = (z.clone(), z.clone());
-            zp[c] += h;
-            zm[c] -= h;
-            let fd: nalgebra::DVector<f64> =
-                (grad_l(&mut nlp, &zp) - grad_l(&mut nlp, &zm)) / (2.0 * h);
-            for r in 0..n {
-                let err = (fd[r] - hess[(r, c)]).abs() / (1.0 + fd[r].abs());
-                worst = worst.max(err);
-                assert!(
-                    err < 1e-5,
-                    "H[{}, {}]: {} vs fd {}",
-                    nlp.variable_name(r).unwrap(),
-                    nlp.variable_name(c).unwrap(),
-                    hess[(r, c)],
-                    fd[r]
-                );
-            }
-        }
+        let columns: Vec<usize> = (0..n).collect();
+        let worst = check_hessian_columns(&mut nlp, &z, 0.7, &mu, &columns);
         eprintln!("hessian: worst relative error {worst:.1e}");
     }
 }
@@ -136,26 +100,6 @@ fn the_bipeds_velocity_curvature_matches_finite_differences() {
     nlp.curvature = Curvature::Exact;
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     let mu: Vec<f64> = (0..m).map(|_| rng.random_range(-2.0..2.0)).collect();
-    let s = nlp.hessian_structure().unwrap();
-    let mut vals = vec![0.0; s.len()];
-    nlp.hessian_values(&z, 0.0, &mu, &mut vals);
-    let mut hess = nalgebra::DMatrix::<f64>::zeros(n, n);
-    for (&(r, c), v) in s.iter().zip(vals) {
-        hess[(r, c)] += v;
-        if r != c {
-            hess[(c, r)] += v;
-        }
-    }
-    let jac = nlp.jacobian_structure();
-    let mut jac_values = vec![0.0; jac.len()];
-    let mut jt_mu = |nlp: &mut DirconNlp, z: &[f64]| -> Vec<f64> {
-        nlp.jacobian_values(z, &mut jac_values);
-        let mut g = vec![0.0; n];
-        for (&(r, c), v) in jac.iter().zip(&jac_values) {
-            g[c] += v * mu[r];
-        }
-        g
-    };
     let columns: Vec<usize> = (0..n)
         .filter(|&c| {
             let name = nlp.variable_name(c).unwrap();
@@ -163,13 +107,53 @@ fn the_bipeds_velocity_curvature_matches_finite_differences() {
         })
         .collect();
     assert_eq!(columns.len(), 18);
+    let worst = check_hessian_columns(&mut nlp, &z, 0.0, &mu, &columns);
+    eprintln!("biped hessian: worst relative error {worst:.1e}");
+}
+
+/// The gradient of the Lagrangian `sigma f + mu^T c` at `z`.
+fn lagrangian_gradient(nlp: &mut DirconNlp, z: &[f64], sigma: f64, mu: &[f64]) -> Vec<f64> {
+    let mut g = vec![0.0; nlp.num_variables()];
+    nlp.gradient(z, &mut g);
+    g.iter_mut().for_each(|x| *x *= sigma);
+    let jac = nlp.jacobian_structure();
+    let mut values = vec![0.0; jac.len()];
+    nlp.jacobian_values(z, &mut values);
+    for (&(r, c), v) in jac.iter().zip(&values) {
+        g[c] += v * mu[r];
+    }
+    g
+}
+
+/// Asserts that `columns` of the Hessian of the Lagrangian at `(z, sigma,
+/// mu)` match central differences of its gradient to 1e-5 (relative to
+/// one plus the difference); returns the worst error.
+fn check_hessian_columns(
+    nlp: &mut DirconNlp,
+    z: &[f64],
+    sigma: f64,
+    mu: &[f64],
+    columns: &[usize],
+) -> f64 {
+    let n = nlp.num_variables();
+    let s = nlp.hessian_structure().unwrap();
+    let mut vals = vec![0.0; s.len()];
+    nlp.hessian_values(z, sigma, mu, &mut vals);
+    let mut hess = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for (&(r, c), v) in s.iter().zip(vals) {
+        hess[(r, c)] += v;
+        if r != c {
+            hess[(c, r)] += v;
+        }
+    }
     let h = 1e-6;
     let mut worst: f64 = 0.0;
-    for &c in &columns {
-        let (mut zp, mut zm) = (z.clone(), z.clone());
+    for &c in columns {
+        let (mut zp, mut zm) = (z.to_vec(), z.to_vec());
         zp[c] += h;
         zm[c] -= h;
-        let (gp, gm) = (jt_mu(&mut nlp, &zp), jt_mu(&mut nlp, &zm));
+        let gp = lagrangian_gradient(nlp, &zp, sigma, mu);
+        let gm = lagrangian_gradient(nlp, &zm, sigma, mu);
         for r in 0..n {
             let fd = (gp[r] - gm[r]) / (2.0 * h);
             let err = (fd - hess[(r, c)]).abs() / (1.0 + fd.abs());
@@ -184,7 +168,7 @@ fn the_bipeds_velocity_curvature_matches_finite_differences() {
             );
         }
     }
-    eprintln!("biped hessian: worst relative error {worst:.1e}");
+    worst
 }
 
 /// The Hessian values at `(z, mu)` under `curvature`, and the convex

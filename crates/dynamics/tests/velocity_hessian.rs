@@ -8,17 +8,6 @@ use common::*;
 use dynamics::{Data, DynamicsError, Model, rnea, rnea_velocity_hessian};
 use nalgebra::DVector;
 
-fn mu_tau(
-    model: &Model,
-    data: &mut Data<f64>,
-    q: &[f64],
-    v: &DVector<f64>,
-    a: &[f64],
-    mu: &DVector<f64>,
-) -> f64 {
-    rnea(model, data, q, v.as_slice(), a).unwrap().dot(mu)
-}
-
 fn check(model: &Model, seed: u64) {
     let mut data = Data::new(model);
     let mut r = rng(seed);
@@ -32,34 +21,18 @@ fn check(model: &Model, seed: u64) {
         rnea_velocity_hessian(model, &mut data, q.as_slice(), mu.as_slice()).unwrap();
         let h = data.velocity_hessian.clone();
         let unit = |k: usize| DVector::from_fn(nv, |i, _| if i == k { 1.0 } else { 0.0 });
-        let base = mu_tau(model, &mut data, q.as_slice(), &v, a.as_slice(), &mu);
+        let mut mu_tau = |v: &DVector<f64>| {
+            rnea(model, &mut data, q.as_slice(), v.as_slice(), a.as_slice())
+                .unwrap()
+                .dot(&mu)
+        };
+        let base = mu_tau(&v);
         for j in 0..nv {
             for k in 0..nv {
                 let (ej, ek) = (unit(j), unit(k));
-                let both = mu_tau(
-                    model,
-                    &mut data,
-                    q.as_slice(),
-                    &(&v + &ej + &ek),
-                    a.as_slice(),
-                    &mu,
-                );
-                let one = mu_tau(
-                    model,
-                    &mut data,
-                    q.as_slice(),
-                    &(&v + &ej),
-                    a.as_slice(),
-                    &mu,
-                );
-                let other = mu_tau(
-                    model,
-                    &mut data,
-                    q.as_slice(),
-                    &(&v + &ek),
-                    a.as_slice(),
-                    &mu,
-                );
+                let both = mu_tau(&(&v + &ej + &ek));
+                let one = mu_tau(&(&v + &ej));
+                let other = mu_tau(&(&v + &ek));
                 let second = both - one - other + base;
                 let err = (second - h[(j, k)]).abs() / (1.0 + second.abs());
                 worst = worst.max(err);
