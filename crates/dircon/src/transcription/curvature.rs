@@ -2,9 +2,8 @@
 //! exact Hessian, found on two threads, and the projected stand-in that the
 //! interior-point QPs get far from feasibility.
 
-use super::hessian::project_psd;
+use super::hessian::{HessianWorkspace, project_psd};
 use super::nlp::DirconNlp;
-use super::threads::for_each_block;
 use nalgebra::DMatrix;
 
 /// Which curvature of the constraints the Hessian of the Lagrangian holds.
@@ -144,27 +143,24 @@ impl DirconNlp {
             row += ev.r.len();
         }
         let (problem, evals, sparsity) = (&self.problem, &self.evals, &self.sparsity);
-        let mut out = vec![None; evals.len()];
-        for_each_block(&mut self.hessian_workspaces, &mut out, |ws, b, h| {
+        on_threads(&mut self.hessian_workspaces, evals.len(), |ws, b| {
             let mu = &lambda[rows[b].clone()];
-            if mu.iter().any(|m| *m != 0.0) {
-                *h = Some(problem.block_hessian(ws, b, &evals[b], mu, &sparsity[b].hessian));
+            if mu.iter().all(|m| *m == 0.0) {
+                return None;
             }
-        });
-        out
+            Some(problem.block_hessian(ws, b, &evals[b], mu, &sparsity[b].hessian))
+        })
     }
 
     /// Each block's Hessian projected onto the positive semidefinite cone
     /// on its live variables.
     fn projected(&mut self, blocks: &[Option<DMatrix<f64>>]) -> Vec<Option<DMatrix<f64>>> {
         let sparsity = &self.sparsity;
-        let mut out = vec![None; blocks.len()];
-        for_each_block(&mut self.hessian_workspaces, &mut out, |_, b, p| {
-            *p = blocks[b]
+        on_threads(&mut self.hessian_workspaces, blocks.len(), |_, b| {
+            blocks[b]
                 .as_ref()
-                .map(|h| project_psd(h, &sparsity[b].hessian.live));
-        });
-        out
+                .map(|h| project_psd(h, &sparsity[b].hessian.live))
+        })
     }
 
     /// The blocks' stored entries, in the structure's order.
@@ -177,4 +173,37 @@ impl DirconNlp {
             }
         }
     }
+}
+
+/// `f(workspace, b)` for every block `b < nb`, one thread per workspace:
+/// thread `t` takes blocks `t, t + threads, ...`, because the blocks come in
+/// runs of one kind (a mode's dynamics, then its collocation, ...) whose
+/// costs differ severalfold, and contiguous halves did not balance.
+fn on_threads<F>(workspaces: &mut [HessianWorkspace], nb: usize, f: F) -> Vec<Option<DMatrix<f64>>>
+where
+    F: Fn(&mut HessianWorkspace, usize) -> Option<DMatrix<f64>> + Sync,
+{
+    let threads = workspaces.len().max(1);
+    let mut out: Vec<Option<DMatrix<f64>>> = vec![None; nb];
+    std::thread::scope(|scope| {
+        let f = &f;
+        let handles: Vec<_> = workspaces
+            .iter_mut()
+            .enumerate()
+            .map(|(t, ws)| {
+                scope.spawn(move || {
+                    (t..nb)
+                        .step_by(threads)
+                        .map(|b| (b, f(ws, b)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for handle in handles {
+            for (b, h) in handle.join().expect("a Hessian thread panicked") {
+                out[b] = h;
+            }
+        }
+    });
+    out
 }

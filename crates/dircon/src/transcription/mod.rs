@@ -20,7 +20,6 @@ pub mod solution;
 mod solve;
 mod sparsity;
 pub mod spec;
-mod threads;
 
 pub use curvature::Curvature;
 pub use diagnostics::RankReport;
