@@ -325,7 +325,7 @@ impl KktSystem {
     }
 
     /// The least-change solves' regularisation of the active rows.
-    pub fn reset_row_regularization(&mut self) {
+    pub fn least_change_row_regularization(&mut self) {
         self.delta_c = DELTA_C;
     }
 

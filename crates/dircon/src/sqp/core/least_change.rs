@@ -35,7 +35,7 @@ impl Run<'_> {
         let sw = Stopwatch::start();
         let jac = &self.s.jac;
         let kkt = &mut self.solver.kkt;
-        kkt.reset_row_regularization();
+        kkt.least_change_row_regularization();
         let solution = kkt
             .factor(w, &self.it.jac, jac, active)
             .and_then(|_| kkt.solve(g, r, t, jac, None));
