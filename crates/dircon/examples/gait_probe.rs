@@ -3,7 +3,8 @@
 //! continuation). Environment:
 //! - `PROBE_CONFIG=FILE.toml` reads a configuration;
 //! - `PROBE_CURV=exact|obj|projected|ad<threshold>` picks the curvature
-//!   (default: the solver's, adaptive);
+//!   (default: the solver's, adaptive; `PROBE_OBJ_ABOVE` sets the adaptive
+//!   one's `objective_only_above`, default 1e-1);
 //! - `PROBE_SEED=N` perturbs the guess as `plan --seed N`;
 //! - `PROBE_QP=faer` gives Clarabel faer's supernodal LDL^T;
 //! - `PROBE_DETAIL=1` prints the solver's detailed log;
@@ -45,6 +46,8 @@ fn main() {
         Ok("obj") => Curvature::ObjectiveOnly,
         Ok(t) if t.starts_with("ad") => Curvature::Adaptive {
             threshold: t[2..].parse().unwrap(),
+            objective_only_above: std::env::var("PROBE_OBJ_ABOVE")
+                .map_or(1e-1, |v| v.parse().unwrap()),
         },
         Ok("projected") => Curvature::BlockProjected,
         _ => Curvature::default(),

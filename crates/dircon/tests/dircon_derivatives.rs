@@ -196,7 +196,10 @@ fn adaptive_curvature_gives_the_hessian_and_far_from_feasibility_a_projection() 
     let mut rng = StdRng::seed_from_u64(5);
     let z = random_point(&nlp.problem, &mut rng);
     let mu: Vec<f64> = (0..m).map(|_| rng.random_range(-2.0..2.0)).collect();
-    let far = Curvature::Adaptive { threshold: 1e-2 };
+    let far = Curvature::Adaptive {
+        threshold: 1e-2,
+        objective_only_above: 1e9,
+    };
     let (exact, none) = hessians(&mut nlp, Curvature::Exact, &z, &mu);
     assert!(none.is_none(), "exact curvature has no stand-in");
     let (projected, none) = hessians(&mut nlp, Curvature::BlockProjected, &z, &mu);
@@ -237,6 +240,30 @@ fn adaptive_curvature_gives_the_hessian_and_far_from_feasibility_a_projection() 
         eig.eigenvalues.min()
     );
     // Once every block nearly holds, the QPs get the Hessian too.
-    let (_, none) = hessians(&mut nlp, Curvature::Adaptive { threshold: 1e9 }, &z, &mu);
+    let near = Curvature::Adaptive {
+        threshold: 1e9,
+        objective_only_above: 1e9,
+    };
+    let (_, none) = hessians(&mut nlp, near, &z, &mu);
     assert!(none.is_none());
+}
+
+#[test]
+fn far_from_feasibility_the_adaptive_curvature_is_the_objectives_alone() {
+    let model = hopper();
+    let mut nlp = DirconNlp::new(Dircon::new(&model, drop_and_land(4)).unwrap());
+    let m = nlp.num_constraints();
+    let mut rng = StdRng::seed_from_u64(7);
+    let z = random_point(&nlp.problem, &mut rng);
+    let mu: Vec<f64> = (0..m).map(|_| rng.random_range(-2.0..2.0)).collect();
+    let (objective, _) = hessians(&mut nlp, Curvature::ObjectiveOnly, &z, &mu);
+    let (exact, _) = hessians(&mut nlp, Curvature::Exact, &z, &mu);
+    assert_ne!(objective, exact, "the constraints have curvature here");
+    let staged = Curvature::Adaptive {
+        threshold: 1e-2,
+        objective_only_above: 1e-1,
+    };
+    let (far, stand_in) = hessians(&mut nlp, staged, &z, &mu);
+    assert_eq!(far, objective, "every subproblem gets the objective's");
+    assert!(stand_in.is_none(), "and the QPs no other");
 }

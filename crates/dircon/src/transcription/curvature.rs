@@ -20,23 +20,36 @@ pub enum Curvature {
     BlockProjected,
     /// The objective's Hessian only (Gauss-Newton-like).
     ObjectiveOnly,
-    /// The exact Hessian for the equality-QP shortcut, whose shift only
-    /// has to give the right inertia on the active rows' null space; for
-    /// the interior-point QPs, the projection while some block's residual
-    /// exceeds the threshold, the exact Hessian once every block nearly
-    /// holds.
+    /// Staged by how far the point is from feasibility. While some block's
+    /// residual exceeds `objective_only_above`, the objective's Hessian
+    /// alone, for every subproblem, and no block Hessian is evaluated.
+    /// Then the exact Hessian for the equality-QP shortcut, whose shift
+    /// only has to give the right inertia on the active rows' null space;
+    /// for the interior-point QPs, the projection while some block's
+    /// residual exceeds `threshold`, the exact Hessian once every block
+    /// nearly holds.
     ///
     /// Measured on the default gait (iterations, seconds): exact
     /// throughout 19, 0.85 s, but 0 of 20 seeds converge (the QPs' shift
     /// swamps their steps); projected for every subproblem while a
-    /// residual exceeds 1e-2, exact after, 17, 0.93 s, and 20 of 20 seeds;
-    /// this, see BENCHMARKS.md.
-    Adaptive { threshold: f64 },
+    /// residual exceeds 1e-2, exact after, 17, 0.93 s, and 20 of 20 seeds.
+    /// The objective's stage (2026-12-24): far from feasibility the
+    /// multipliers are poor estimates, and the steps with the objective's
+    /// Hessian alone went as far as the exact ones (the default gait in 11
+    /// iterations either way) for a fraction of the evaluation, the block
+    /// Hessians being most of it; see BENCHMARKS.md.
+    Adaptive {
+        threshold: f64,
+        objective_only_above: f64,
+    },
 }
 
 impl Default for Curvature {
     fn default() -> Self {
-        Curvature::Adaptive { threshold: 1e-2 }
+        Curvature::Adaptive {
+            threshold: 1e-2,
+            objective_only_above: 1e-1,
+        }
     }
 }
 
@@ -63,8 +76,9 @@ impl DirconNlp {
     ) {
         self.ensure(z);
         let no = self.objective_hessian(z, obj_factor, values);
-        if self.curvature == Curvature::ObjectiveOnly {
+        if self.objective_only_here() {
             values[no..].fill(0.0);
+            self.last_hessians = None;
             return;
         }
         let exact = self.block_hessians(lambda);
@@ -92,11 +106,11 @@ impl DirconNlp {
         lambda: &[f64],
         values: &mut [f64],
     ) -> bool {
-        let Curvature::Adaptive { threshold } = self.curvature else {
+        let Curvature::Adaptive { threshold, .. } = self.curvature else {
             return false;
         };
         self.ensure(z);
-        if !self.some_residual_exceeds(threshold) {
+        if self.objective_only_here() || !self.some_residual_exceeds(threshold) {
             return false;
         }
         let cached = self
@@ -121,6 +135,18 @@ impl DirconNlp {
     /// The objective's part, first in the structure; returns its length.
     fn objective_hessian(&self, z: &[f64], obj_factor: f64, values: &mut [f64]) -> usize {
         self.problem.objective.hessian_values(z, obj_factor, values)
+    }
+
+    /// Whether the Hessian at the cached point is the objective's alone.
+    fn objective_only_here(&self) -> bool {
+        match self.curvature {
+            Curvature::ObjectiveOnly => true,
+            Curvature::Adaptive {
+                objective_only_above,
+                ..
+            } => self.some_residual_exceeds(objective_only_above),
+            Curvature::Exact | Curvature::BlockProjected => false,
+        }
     }
 
     /// Whether some block's residual is outside its bounds by more than
