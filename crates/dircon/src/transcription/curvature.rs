@@ -1,6 +1,7 @@
 //! The Hessian of the Lagrangian as the solver gets it: every block's
-//! exact Hessian, found on two threads, and the projected stand-in that the
-//! interior-point QPs get far from feasibility.
+//! exact Hessian, found on two threads, the projected stand-in that the
+//! interior-point QPs get far from feasibility, and, farther still, the
+//! objective's Hessian alone.
 
 use super::hessian::{HessianWorkspace, project_psd};
 use super::nlp::DirconNlp;
