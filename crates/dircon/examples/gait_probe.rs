@@ -4,7 +4,7 @@
 //! - `PROBE_CONFIG=FILE.toml` reads a configuration;
 //! - `PROBE_CURV=exact|obj|projected|ad<threshold>` picks the curvature
 //!   (default: the solver's, adaptive; `PROBE_OBJ_ABOVE` sets the adaptive
-//!   one's `objective_only_above`, default 1e-1);
+//!   one's `objective_only_above`, otherwise the solver's default);
 //! - `PROBE_SEED=N` perturbs the guess as `plan --seed N`;
 //! - `PROBE_QP=faer` gives Clarabel faer's supernodal LDL^T;
 //! - `PROBE_DETAIL=1` prints the solver's detailed log;
@@ -44,14 +44,29 @@ fn main() {
     nlp.curvature = match std::env::var("PROBE_CURV").as_deref() {
         Ok("exact") => Curvature::Exact,
         Ok("obj") => Curvature::ObjectiveOnly,
-        Ok(t) if t.starts_with("ad") => Curvature::Adaptive {
-            threshold: t[2..].parse().unwrap(),
-            objective_only_above: std::env::var("PROBE_OBJ_ABOVE")
-                .map_or(1e-1, |v| v.parse().unwrap()),
+        Ok(t) if t.starts_with("ad") => match Curvature::default() {
+            Curvature::Adaptive {
+                objective_only_above,
+                ..
+            } => Curvature::Adaptive {
+                threshold: t[2..].parse().unwrap(),
+                objective_only_above,
+            },
+            other => other,
         },
         Ok("projected") => Curvature::BlockProjected,
         _ => Curvature::default(),
     };
+    if let (
+        Curvature::Adaptive {
+            objective_only_above,
+            ..
+        },
+        Ok(v),
+    ) = (&mut nlp.curvature, std::env::var("PROBE_OBJ_ABOVE"))
+    {
+        *objective_only_above = v.parse().unwrap();
+    }
     if std::env::var("PROBE_SPARSE").is_ok() {
         use dircon::sqp::Nlp;
         let m = nlp.num_constraints();
