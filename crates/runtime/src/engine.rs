@@ -321,10 +321,17 @@ impl<'a, B: Bus> Engine<'a, B> {
 
     /// Receives replies: with `deadline`, until every driver has answered
     /// or it passes; without, only what is already queued (late replies).
+    ///
+    /// A warning does not end a read of late replies: SocketCAN reports a
+    /// receive-queue overflow with the first frame queued after it, which
+    /// the bus keeps for the next read. Stopping there left that frame, a
+    /// reply to an earlier period, to the read after this period's
+    /// commands, which took it as the answer to them.
     fn receive(&mut self, ticker: &Ticker, k: u64, deadline: Option<Instant>) -> u16 {
         let late = deadline.is_none();
         let mut n = 0u16;
-        while n < self.max_frames {
+        let mut warnings = 0u16;
+        while n.saturating_add(warnings) < self.max_frames {
             if !late && self.mon.all_settled() {
                 break;
             }
@@ -341,11 +348,12 @@ impl<'a, B: Bus> Engine<'a, B> {
                         break;
                     }
                     self.bus_warnings += 1;
+                    warnings += 1;
                     if self.bus_warnings <= MAX_WARNINGS_LOGGED {
                         let text = e.to_string();
                         self.event(k, ticker.now_ns(), Event::BusWarning { text });
                     }
-                    if Instant::now() >= dl {
+                    if !late && Instant::now() >= dl {
                         break;
                     }
                 }

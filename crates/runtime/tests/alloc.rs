@@ -2,8 +2,8 @@
 //! 3 cycles make exactly the same number of allocations in the loop's
 //! thread (set-up and teardown only), so the ~150 extra periods made none.
 //! The bus is a loopback whose simulated drivers answer inside `send`
-//! into a fixed ring, so it allocates nothing itself; the log channel's
-//! receiver is drained by another thread.
+//! into a fixed ring (`common/loopback.rs`), so it allocates nothing
+//! itself; the log channel's receiver is drained by another thread.
 
 mod common;
 
@@ -11,10 +11,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::Path;
 use std::sync::atomic::AtomicU32;
-use std::time::Instant;
 
-use canbus::sim::SimDriver;
-use canbus::{Bus, BusError, BusMap, Frame};
+use canbus::BusMap;
+use common::loopback::Loopback;
 use common::*;
 use runtime::{Engine, Outcome, Plan, TrajectoryFile};
 
@@ -47,40 +46,6 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static A: Counting = Counting;
 
-/// Drivers answering synchronously into a fixed ring of replies.
-struct Loopback {
-    drivers: Vec<SimDriver>,
-    ring: [Option<Frame>; 64],
-    head: usize,
-    len: usize,
-    epoch: Instant,
-}
-
-impl Bus for Loopback {
-    fn send(&mut self, f: &Frame) -> Result<(), BusError> {
-        if let Some(d) = self
-            .drivers
-            .iter_mut()
-            .find(|d| u16::from(d.params().can_id) == f.id())
-            && self.len < self.ring.len()
-        {
-            let r = d.handle(f.data(), self.epoch.elapsed());
-            self.ring[(self.head + self.len) % 64] = Some(r);
-            self.len += 1;
-        }
-        Ok(())
-    }
-    fn recv(&mut self, _deadline: Instant) -> Result<Option<Frame>, BusError> {
-        if self.len == 0 {
-            return Ok(None);
-        }
-        let f = self.ring[self.head].take();
-        self.head = (self.head + 1) % 64;
-        self.len -= 1;
-        Ok(f)
-    }
-}
-
 /// Allocations made by the loop's thread over a whole run of `cycles`.
 fn allocations(map: &BusMap, traj: &TrajectoryFile, cycles: u32) -> u64 {
     let settings = runtime::Settings {
@@ -90,17 +55,7 @@ fn allocations(map: &BusMap, traj: &TrajectoryFile, cycles: u32) -> u64 {
         ..runtime::Settings::default()
     };
     let plan = Plan::new(map, traj, &settings.hold, "can.toml").unwrap();
-    let bus = Loopback {
-        drivers: map
-            .joints
-            .iter()
-            .map(|j| SimDriver::from_config(j, map))
-            .collect(),
-        ring: [None; 64],
-        head: 0,
-        len: 0,
-        epoch: Instant::now(),
-    };
+    let bus = Loopback::new(map);
     let (log, rx) = runtime::log::channel(runtime::log::CHANNEL_CAPACITY);
     let drain = std::thread::spawn(move || rx.iter().count());
     let (map, settings) = (map.clone(), settings.clone());

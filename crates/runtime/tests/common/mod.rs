@@ -7,6 +7,7 @@
 pub mod checks;
 pub mod faulty;
 pub mod frames;
+pub mod loopback;
 
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
