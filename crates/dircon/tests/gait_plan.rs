@@ -286,6 +286,24 @@ fn the_first_shortcut_step_starts_from_the_qp_steps_shift() {
 }
 
 #[test]
+fn a_solve_that_misses_its_active_rows_still_corrects_the_guess() {
+    // The first two shortcut steps' first solves miss their active rows
+    // on the loose row regularisation. Corrected from those solves, with
+    // the tight factorisation kept for the corrected guess, the gait
+    // takes 13 LDL^T of the KKT matrix in all; solved again on a tight
+    // factor of the same guess first, it took 15, to the same 11
+    // iterations (2026-12-24).
+    let p = planned(GaitKind::Symmetric);
+    let counters = &p.result.solution.counters;
+    assert_eq!(p.summary.iterations, 11);
+    assert!(
+        counters.kkt_factorizations <= 13,
+        "{} LDL^T of the KKT matrix",
+        counters.kkt_factorizations
+    );
+}
+
+#[test]
 fn a_bad_configuration_names_its_line() {
     let e = GaitConfig::from_toml("stride_m = 0.2\nbogus = 1\n").unwrap_err();
     assert!(e.contains("line 2") && e.contains("bogus"), "{e}");

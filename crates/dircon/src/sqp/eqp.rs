@@ -129,8 +129,11 @@ pub(crate) fn solve_eqp(
     // and any after the regularisation changed).
     let mut refactor = true;
     let mut dropped = Dropped::new(s);
-    for round in 0..=settings.max_active_set_changes {
-        let sol = loop {
+    let mut corrections = 0;
+    for _ in 0..=settings.max_active_set_changes {
+        // `met`: the solve meets its active rows; only such a solve can be
+        // verified.
+        let (sol, met) = loop {
             let updated = !refactor
                 && kkt
                     .update_active_set(&s.jac, &active, MAX_UPDATE_CHANGES)
@@ -159,7 +162,7 @@ pub(crate) fn solve_eqp(
             };
             s.jac.times(q.jac, &sol.d, &mut lin);
             if active_rows_satisfied(s, q, &active, &lin) {
-                break sol;
+                break (sol, true);
             }
             if updated {
                 refactor = true;
@@ -168,9 +171,21 @@ pub(crate) fn solve_eqp(
             if !kkt.tighten_row_regularization() {
                 return Err(EqpFailure::ActiveRows);
             }
+            // The solve on the loose factor still says which rows and
+            // bounds to change: the round corrects from it, and the next
+            // factorisation is the tight one, of the corrected guess. It
+            // used to be solved again on a tight factor of the same guess
+            // first, a factorisation more per step in the first shortcut
+            // steps of the gait (BENCHMARKS.md, 2026-12-24, 09:34).
             refactor = true;
+            break (sol, false);
         };
         changes = correct_active_set(s, &data.qp, &sol, &lin, &mut active, &mut dropped);
+        if changes == 0 && !met {
+            // Verified on a solve that missed its rows: solved again, on
+            // the tight factor, before it counts.
+            continue;
+        }
         if changes == 0 {
             let KktSolution { d, y, mu } = sol;
             let mut lambda = y;
@@ -182,10 +197,11 @@ pub(crate) fn solve_eqp(
                 mu,
                 active,
                 delta,
-                corrections: round,
+                corrections,
                 shift_trials,
             });
         }
+        corrections += 1;
         if changes > settings.max_changes_per_correction {
             break;
         }

@@ -144,6 +144,10 @@ pub struct Counters {
     pub soc_accepted: usize,
     /// Cholesky factorisations tried while convexifying the Hessian.
     pub convexify_factorizations: usize,
+    /// LDL^T factorisations of the fixed-structure KKT matrix (the
+    /// shortcut, its second-order corrections, the start's projection and
+    /// the multiplier estimate); Schur-complement updates not counted.
+    pub kkt_factorizations: usize,
     /// Steps taken by the projection of the initial point onto the
     /// equality constraints (`SqpSettings::initial_projection_steps`).
     pub projection_steps: usize,

@@ -133,7 +133,7 @@ pub(crate) fn print_summary(out: &mut dyn Write, s: &SqpSolution) -> io::Result<
     )?;
     writeln!(
         out,
-        "  QP solves {} (elastic {}, feasibility {}), Clarabel iterations {}, EQP steps {} (fallbacks {}), SOC {}/{}",
+        "  QP solves {} (elastic {}, feasibility {}), Clarabel iterations {}, EQP steps {} (fallbacks {}), SOC {}/{}, KKT LDL^T {}",
         c.qp_solves,
         c.elastic_solves,
         c.feasibility_solves,
@@ -141,7 +141,8 @@ pub(crate) fn print_summary(out: &mut dyn Write, s: &SqpSolution) -> io::Result<
         c.eqp_steps,
         c.eqp_fallbacks,
         c.soc_accepted,
-        c.soc_tried
+        c.soc_tried,
+        c.kkt_factorizations
     )?;
     writeln!(
         out,

@@ -110,6 +110,8 @@ pub(crate) struct KktSystem {
     /// The Schur-complement update in use over `F`, if the active set
     /// changed since (see `update.rs`).
     border: Option<update::Border>,
+    /// Numeric LDL^T factorisations done.
+    pub factorizations: usize,
 }
 
 /// Solution of one KKT solve.
@@ -179,6 +181,7 @@ impl KktSystem {
             row_entries,
             base: None,
             border: None,
+            factorizations: 0,
             hess_csc: hess.csc.clone(),
             pattern,
         })
@@ -253,6 +256,7 @@ impl KktSystem {
                 self.values[self.con_diag[i]] = -self.delta_c;
             }
         }
+        self.factorizations += 1;
         let inertia = self.factor.ldlt(&self.values, 1e-14);
         self.base = inertia.map(|inertia| update::Base {
             fixed: self.fixed.clone(),

@@ -272,12 +272,14 @@ impl SqpSolver {
             HessianModel::bfgs(structure.n)
         };
         self.convexifier.reset();
+        let kkt_start = self.kkt.factorizations;
         let mut run = Run::new(self, &structure, hessian, start);
         let outcome = run
             .initialize(&mut eval, z0, warm, &mut recorder)
             .and_then(|_| run.iterate(&mut eval, &mut recorder));
         let status = outcome?;
         run.info.counters = merge_counters(&eval.counters, &run.info.counters);
+        run.info.counters.kkt_factorizations = run.solver.kkt.factorizations - kkt_start;
         run.info.eval_time = eval.time;
         let solution = run.finish(&eval, status, &recorder);
         recorder.summary(&solution);
