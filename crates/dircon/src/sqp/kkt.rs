@@ -29,6 +29,7 @@
 //! Uses: the equality-QP shortcut (`eqp.rs`), the second-order correction
 //! and the least-squares multiplier estimate.
 
+mod pinned;
 mod update;
 
 use super::factor::{Inertia, SymmetricFactor};
@@ -75,7 +76,8 @@ pub(crate) struct KktSystem {
     n: usize,
     m: usize,
     pattern: CscPattern,
-    hess_csc: CscPattern,
+    /// `W`'s and `J`'s columns, for the pinned variables' products.
+    pinned_columns: pinned::PinnedColumns,
     /// Row and column of each slot.
     slot_rc: Vec<(usize, usize)>,
     nnz_h: usize,
@@ -182,7 +184,7 @@ impl KktSystem {
             base: None,
             border: None,
             factorizations: 0,
-            hess_csc: hess.csc.clone(),
+            pinned_columns: pinned::PinnedColumns::new(&hess.csc, jac),
             pattern,
         })
     }
@@ -365,16 +367,11 @@ impl KktSystem {
     ) -> Option<KktSolution> {
         let (n, m) = (self.n, self.m);
         // Right-hand side with the pinned variables' contributions moved over.
-        let mut tv = vec![0.0; n];
-        for j in 0..n {
-            if self.fixed[j] {
-                tv[j] = t[j];
-            }
-        }
-        let mut wt = vec![0.0; n];
-        sym_upper_times(&self.hess_csc, &self.w_full, &tv, &mut wt);
-        let mut jt = vec![0.0; m];
-        pattern.times(&self.jac_full, &tv, &mut jt);
+        let pinned: Vec<usize> = (0..n).filter(|&j| self.fixed[j]).collect();
+        let full = (self.w_full.as_slice(), self.jac_full.as_slice());
+        let (mut wt, mut jt) = (vec![0.0; n], vec![0.0; m]);
+        self.pinned_columns
+            .products(&pinned, full, t, &mut wt, &mut jt);
         // J' y0 on the active rows.
         let mut y_start = vec![0.0; m];
         let mut jty = vec![0.0; n];
@@ -416,18 +413,11 @@ impl KktSystem {
             .map(|(dy, y0)| dy + y0)
             .collect();
         // Multipliers of pinned variables from stationarity with the full W, J.
-        let mut grad_l = vec![0.0; n];
-        sym_upper_times(&self.hess_csc, &self.w_full, &d, &mut grad_l);
-        pattern.add_transpose_times(&self.jac_full, &y, &mut grad_l);
-        let mu = (0..n)
-            .map(|j| {
-                if self.fixed[j] {
-                    -(g[j] + grad_l[j])
-                } else {
-                    0.0
-                }
-            })
-            .collect();
+        let full = (self.w_full.as_slice(), self.jac_full.as_slice());
+        let mut mu = vec![0.0; n];
+        for &j in &pinned {
+            mu[j] = -(g[j] + self.pinned_columns.stationarity(j, full, &d, &y));
+        }
         Some(KktSolution { d, y, mu })
     }
 
