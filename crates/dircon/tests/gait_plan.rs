@@ -213,8 +213,9 @@ fn the_trajectory_file_follows_the_conventions() {
 }
 
 /// Plans `config` (at most 150 iterations) and checks that it ends
-/// infeasible, naming the families that stay violated.
-fn assert_infeasible(config: GaitConfig) {
+/// infeasible, naming the families that stay violated; returns the
+/// iterations it took.
+fn assert_infeasible(config: GaitConfig) -> usize {
     let options = PlanOptions {
         config,
         max_iter: 150,
@@ -228,15 +229,20 @@ fn assert_infeasible(config: GaitConfig) {
         p.summary.iterations, p.summary.violated_families
     );
     assert!(!p.summary.violated_families.is_empty());
+    p.summary.iterations
 }
 
 #[test]
 fn an_impossible_stride_ends_infeasible_and_names_what_stays_violated() {
-    // 2 m in 0.72 s, with legs 0.8 m long.
-    assert_infeasible(GaitConfig {
+    // 2 m in 0.72 s, with legs 0.8 m long. Every step after the second is
+    // an elastic one; with the objective's curvature alone in their QPs
+    // (the adaptive curvature's first stage) it took 49 iterations to tell,
+    // with the constraints' projected curvature back in them 24.
+    let iterations = assert_infeasible(GaitConfig {
         stride_m: 2.0,
         ..GaitConfig::default()
     });
+    assert!(iterations <= 30, "{iterations} iterations");
 }
 
 #[test]

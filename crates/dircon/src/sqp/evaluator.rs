@@ -125,15 +125,21 @@ impl<'a, P: Nlp> Evaluator<'a, P> {
     }
 
     /// The caller's convex stand-in for [`Evaluator::hessian`] at the same
-    /// arguments; `false` if it has none (`values` then untouched).
+    /// arguments, its elastic mode's if `elastic`; `false` if it has none
+    /// (`values` then untouched).
     pub fn convex_hessian(
         &mut self,
         z: &[f64],
         lambda: &[f64],
+        elastic: bool,
         values: &mut [f64],
     ) -> Result<bool, SqpError> {
         let given = self.timed_lagrangian(lambda, |nlp, s, l| {
-            nlp.convex_hessian_values(z, s, l, values)
+            if elastic {
+                nlp.elastic_hessian_values(z, s, l, values)
+            } else {
+                nlp.convex_hessian_values(z, s, l, values)
+            }
         });
         if given {
             self.check(Callback::Hessian, values)?;

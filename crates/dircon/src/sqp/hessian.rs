@@ -61,16 +61,18 @@ impl HessianModel {
 
     /// Exact path: replaces the values by the caller's convex stand-in at
     /// the same arguments, if it has one (see
-    /// [`Nlp::convex_hessian_values`]); `false` if not (values unchanged).
+    /// [`Nlp::convex_hessian_values`], and [`Nlp::elastic_hessian_values`]
+    /// if `elastic`); `false` if not (values unchanged).
     pub fn evaluate_convex<P: Nlp>(
         &mut self,
         eval: &mut Evaluator<'_, P>,
         z: &[f64],
         lambda: &[f64],
+        elastic: bool,
     ) -> Result<bool, SqpError> {
         match self {
             HessianModel::Exact { triplet_values } => {
-                eval.convex_hessian(z, lambda, triplet_values)
+                eval.convex_hessian(z, lambda, elastic, triplet_values)
             }
             HessianModel::Bfgs { .. } => Ok(false),
         }

@@ -105,6 +105,22 @@ pub trait Nlp {
         false
     }
 
+    /// The stand-in for the QPs of a step in elastic mode, taken once the
+    /// linearisations were inconsistent twice in a row: the constraints
+    /// cannot all be met near here, and the step is mostly about their
+    /// violation, whose curvature is the constraints'. A caller whose
+    /// [`Nlp::convex_hessian_values`] leaves that curvature out far from
+    /// feasibility gives it back here; the default is that stand-in.
+    fn elastic_hessian_values(
+        &mut self,
+        z: &[f64],
+        obj_factor: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> bool {
+        self.convex_hessian_values(z, obj_factor, lambda, values)
+    }
+
     /// A human-readable name of constraint row `i`, used in reports
     /// (for instance `collocation[mode 1][knot 3]`).  Called only when a
     /// report is written, never in the iteration loop.

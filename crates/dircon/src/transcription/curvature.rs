@@ -23,7 +23,8 @@ pub enum Curvature {
     ObjectiveOnly,
     /// Staged by how far the point is from feasibility. While some block's
     /// residual exceeds `objective_only_above`, the objective's Hessian
-    /// alone, for every subproblem, and no block Hessian is evaluated.
+    /// alone, for every subproblem but the elastic QPs (which get the
+    /// projection), and no block Hessian is evaluated for the others.
     /// Then the exact Hessian for the equality-QP shortcut, whose shift
     /// only has to give the right inertia on the active rows' null space;
     /// for the interior-point QPs, the projection while some block's
@@ -100,18 +101,25 @@ impl DirconNlp {
 
     /// The projected stand-in for the interior-point QPs (see
     /// [`Curvature::Adaptive`]); `false` when they get the Hessian itself.
+    /// With `elastic` (the solver's elastic mode: the linearisations were
+    /// inconsistent) the projection replaces the objective's stage too:
+    /// there the step is about the violation, and with the objective's
+    /// curvature alone the 2 m stride took 49 iterations to be told
+    /// infeasible instead of 24 (measured 2026-12-24).
     pub(super) fn convex_lagrangian_hessian(
         &mut self,
         z: &[f64],
         obj_factor: f64,
         lambda: &[f64],
+        elastic: bool,
         values: &mut [f64],
     ) -> bool {
         let Curvature::Adaptive { threshold, .. } = self.curvature else {
             return false;
         };
         self.ensure(z);
-        if self.objective_only_here() || !self.some_residual_exceeds(threshold) {
+        let objective_only = !elastic && self.objective_only_here();
+        if objective_only || !self.some_residual_exceeds(threshold) {
             return false;
         }
         let cached = self

@@ -254,7 +254,17 @@ impl Nlp for DirconNlp {
         lambda: &[f64],
         values: &mut [f64],
     ) -> bool {
-        self.convex_lagrangian_hessian(z, obj_factor, lambda, values)
+        self.convex_lagrangian_hessian(z, obj_factor, lambda, false, values)
+    }
+
+    fn elastic_hessian_values(
+        &mut self,
+        z: &[f64],
+        obj_factor: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> bool {
+        self.convex_lagrangian_hessian(z, obj_factor, lambda, true, values)
     }
 
     fn constraint_name(&self, i: usize) -> Option<String> {

@@ -503,16 +503,18 @@ impl<'s> Run<'s> {
     }
 
     /// For the rest of the iteration, the model Hessian is the caller's
-    /// convex stand-in, if it has one: called before the first
-    /// interior-point QP of an iteration (the shortcut keeps the Hessian).
+    /// convex stand-in, if it has one (its elastic mode's if `elastic`):
+    /// called before the first interior-point QP of an iteration (the
+    /// shortcut keeps the Hessian).
     pub fn use_convex_hessian<P: Nlp>(
         &mut self,
         eval: &mut Evaluator<'_, P>,
+        elastic: bool,
     ) -> Result<(), SqpError> {
         if self.hess_convex
             || !self
                 .hessian
-                .evaluate_convex(eval, &self.it.z, &self.it.lambda)?
+                .evaluate_convex(eval, &self.it.z, &self.it.lambda, elastic)?
         {
             return Ok(());
         }

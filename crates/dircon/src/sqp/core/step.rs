@@ -133,7 +133,7 @@ impl Run<'_> {
         {
             return Ok(StepOutcome::Step(step));
         }
-        self.use_convex_hessian(eval)?;
+        self.use_convex_hessian(eval, mode == StepMode::Elastic)?;
         let tol = self.qp_tolerance();
         let mut p = vec![0.0; self.solver.convexifier.nnz()];
         let mut delta_min = min_delta;
