@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 
 /// Standard gravity, as in the model.
 const G: f64 = 9.81;
-/// Step of the integrals and of the symmetry comparison, s.
+/// Step of the symmetry comparison, s.
 const FINE_STEP: f64 = 1e-3;
 
 #[derive(Clone, Debug, Serialize, PartialEq)]
@@ -25,34 +25,46 @@ pub struct PerJoint {
     pub per_joint: BTreeMap<String, f64>,
 }
 
-/// Samples of `[0, duration]` at about `FINE_STEP`, both ends included.
-fn fine_times(duration: f64) -> impl Iterator<Item = f64> {
-    let n = (duration / FINE_STEP).ceil().max(1.0) as usize;
-    (0..=n).map(move |i| duration * i as f64 / n as f64)
-}
+/// Trapezoids per knot interval in the energy integral (about 1 ms on the
+/// gait's 19 ms intervals).
+const POWER_SAMPLES: usize = 20;
 
-/// SR = E / (M g d), E the integral of sum |tau_i omega_i| (trapezoids at
-/// 1 ms over the Hermite velocities and first-order-hold torques).
+/// SR = E / (M g d), E the integral of sum |tau_i omega_i| over the
+/// Hermite velocities and first-order-hold torques, interval by interval.
+///
+/// Why by interval: the torques have a kink at every knot and the
+/// velocities jump at every impact. On a uniform grid over the cycle, which
+/// side of a jump a sample fell on moved with the last bits of the
+/// durations, and the SR with it: by 1.4e-3 of itself between two
+/// solutions whose objectives differed by 3e-15 of theirs (measured
+/// 2026-12-24). Within an interval the integrand is smooth but where a
+/// product changes sign.
 pub fn specific_resistance(
     traj: &Trajectory,
     actuated_v: &[usize],
     mass: f64,
     distance: f64,
 ) -> f64 {
-    let power = |t: f64| {
-        let (_, v) = traj.state(t);
-        let u = traj.input(t);
+    let power = |m: usize, k: usize, s: f64| {
+        let (_, v) = traj.state_in(m, k, s);
+        let u = traj.input_in(m, k, s);
         actuated_v
             .iter()
             .enumerate()
             .map(|(j, &i)| (u[j] * v[i]).abs())
             .sum::<f64>()
     };
-    let times: Vec<f64> = fine_times(traj.duration()).collect();
-    let energy: f64 = times
-        .windows(2)
-        .map(|w| 0.5 * (w[1] - w[0]) * (power(w[0]) + power(w[1])))
-        .sum();
+    let mut energy = 0.0;
+    for (m, mode) in traj.modes.iter().enumerate() {
+        for k in 0..mode.knots.len().saturating_sub(1) {
+            let samples: Vec<f64> = (0..=POWER_SAMPLES)
+                .map(|i| power(m, k, i as f64 / POWER_SAMPLES as f64))
+                .collect();
+            let inner: f64 = samples[1..POWER_SAMPLES].iter().sum();
+            let ends = 0.5 * (samples[0] + samples[POWER_SAMPLES]);
+            energy += mode.h * (ends + inner) / POWER_SAMPLES as f64;
+        }
+    }
     energy / (mass * G * distance)
 }
 
@@ -137,4 +149,51 @@ pub fn joint_symmetry(model: &Model, traj: &Trajectory) -> dynamics::Result<PerJ
         overall: (total / LEG_JOINTS.len() as f64).sqrt(),
         per_joint,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::transcription::{Knot, ModeTrajectory};
+    use nalgebra::DVector;
+
+    /// One joint moving at `speed` under `torque` for `knots` knots `h`
+    /// apart, from `start`.
+    fn mode(start: f64, h: f64, knots: usize, speed: f64, torque: f64) -> ModeTrajectory {
+        let v = |x: f64| DVector::from_element(1, x);
+        ModeTrajectory {
+            h,
+            start,
+            knots: (0..knots)
+                .map(|k| Knot {
+                    t: start + h * k as f64,
+                    q: v(speed * h * k as f64),
+                    v: v(speed),
+                    a: v(0.0),
+                    u: v(torque),
+                    lambda: DVector::zeros(0),
+                })
+                .collect(),
+            lambda_bar: Vec::new(),
+            gamma: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_energy_integral_is_exact_across_an_impact_off_the_millisecond_grid() {
+        // 2 rad/s under 3 N m for 0.36030 s, then -1 rad/s under 3 N m
+        // for 0.35970 s: E = 6 * 0.3603 + 3 * 0.3597 J, the velocity
+        // jumping between two samples of a 1 ms grid over the cycle.
+        let first = mode(0.0, 0.3603 / 10.0, 11, 2.0, 3.0);
+        let second = mode(first.end(), 0.3597 / 10.0, 11, -1.0, 3.0);
+        let traj = Trajectory {
+            modes: vec![first, second],
+            impulses: Vec::new(),
+            extras: Vec::new(),
+        };
+        let (mass, distance) = (2.0, 0.5);
+        let sr = specific_resistance(&traj, &[0], mass, distance);
+        let exact = (6.0 * 0.3603 + 3.0 * 0.3597) / (mass * G * distance);
+        assert!((sr - exact).abs() < 1e-12 * exact, "{sr} against {exact}");
+    }
 }

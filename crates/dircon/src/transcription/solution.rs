@@ -109,6 +109,13 @@ impl Trajectory {
     pub fn state(&self, t: f64) -> (DVector<f64>, DVector<f64>) {
         let m = self.mode_at(t);
         let (k, s) = self.locate(m, t);
+        self.state_in(m, k, s)
+    }
+
+    /// Configuration and velocity at fraction `s` of interval `k` of mode
+    /// `m` (its own spline at either end, where [`Trajectory::state`] at a
+    /// transition time takes the later mode's).
+    pub fn state_in(&self, m: usize, k: usize, s: f64) -> (DVector<f64>, DVector<f64>) {
         let mt = &self.modes[m];
         let (a, b) = (&mt.knots[k], &mt.knots[k + 1]);
         (
@@ -121,6 +128,11 @@ impl Trajectory {
     pub fn input(&self, t: f64) -> DVector<f64> {
         let m = self.mode_at(t);
         let (k, s) = self.locate(m, t);
+        self.input_in(m, k, s)
+    }
+
+    /// Inputs at fraction `s` of interval `k` of mode `m`.
+    pub fn input_in(&self, m: usize, k: usize, s: f64) -> DVector<f64> {
         let ks = &self.modes[m].knots;
         &ks[k].u * (1.0 - s) + &ks[k + 1].u * s
     }
