@@ -147,6 +147,8 @@ pub struct Counters {
     /// LDL^T factorisations of the fixed-structure KKT matrix (the
     /// shortcut, its second-order corrections, the start's projection and
     /// the multiplier estimate); Schur-complement updates not counted.
+    /// Absent from counters written before it was counted.
+    #[serde(default)]
     pub kkt_factorizations: usize,
     /// Steps taken by the projection of the initial point onto the
     /// equality constraints (`SqpSettings::initial_projection_steps`).

@@ -5,9 +5,9 @@
 //! multiplier is read off stationarity, `mu_j = -(g + W d + J' y)_j`.
 //! Only a handful of the gait's 1,657 variables are pinned at a time (2 to
 //! 17 on the default gait), so both go through the pinned columns alone.
-//! As two whole products with `W` (96,938 entries) per solve they were
-//! 86 million of the default gait's 4.2 billion instructions (measured
-//! with callgrind, 2026-12-24).
+//! They were two whole products with `W` (96,938 entries) per solve, and
+//! going through the columns saved 87 million of the default gait's 4.21
+//! billion instructions (callgrind, 2026-12-24).
 
 use super::super::pattern::{CscPattern, JacobianPattern};
 
