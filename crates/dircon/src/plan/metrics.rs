@@ -36,7 +36,7 @@ const POWER_SAMPLES: usize = 20;
 /// velocities jump at every impact. On a uniform grid over the cycle, which
 /// side of a jump a sample fell on moved with the last bits of the
 /// durations, and the SR with it: by 1.4e-3 of itself between two
-/// solutions whose objectives differed by 3e-15 of theirs (measured
+/// solutions whose objectives differed by 3e-14 of theirs (measured
 /// 2026-12-24). Within an interval the integrand is smooth but where a
 /// product changes sign.
 pub fn specific_resistance(
