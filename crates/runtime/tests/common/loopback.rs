@@ -65,6 +65,14 @@ impl Loopback {
     pub fn kept_reply(&self) -> Option<Frame> {
         self.kept
     }
+
+    /// Queues a reply for the next reads (dropped when the ring is full).
+    fn push(&mut self, reply: Frame) {
+        if self.len < RING {
+            self.ring[(self.head + self.len) % RING] = Some(reply);
+            self.len += 1;
+        }
+    }
 }
 
 impl Bus for Loopback {
@@ -116,14 +124,5 @@ impl Bus for Loopback {
         self.head = (self.head + 1) % RING;
         self.len -= 1;
         Ok(f)
-    }
-}
-
-impl Loopback {
-    fn push(&mut self, reply: Frame) {
-        if self.len < RING {
-            self.ring[(self.head + self.len) % RING] = Some(reply);
-            self.len += 1;
-        }
     }
 }
