@@ -122,32 +122,7 @@ impl Bus for SocketCanBus {
     }
 
     fn recv(&mut self, deadline: Instant) -> Result<Option<Frame>, BusError> {
-        loop {
-            let received = match self.pending.take() {
-                Some(r) => r,
-                None => {
-                    let left = deadline.saturating_duration_since(Instant::now());
-                    // poll() counts whole milliseconds; round up so that a
-                    // short remainder sleeps instead of spinning.
-                    let wait = Duration::from_millis(left.as_micros().div_ceil(1000) as u64);
-                    let Some((received, drops)) = self.read(wait).map_err(|e| self.io(e))? else {
-                        if Instant::now() >= deadline {
-                            return Ok(None);
-                        }
-                        continue;
-                    };
-                    let dropped = drops.wrapping_sub(self.kernel_drops);
-                    if dropped > 0 {
-                        self.kernel_drops = drops;
-                        self.pending = Some(received);
-                        return Err(BusError::RxDropped {
-                            iface: self.iface.clone(),
-                            dropped,
-                        });
-                    }
-                    received
-                }
-            };
+        while let Some(received) = self.next(deadline)? {
             match received {
                 Received::Data(f) => return Ok(Some(f)),
                 Received::Other => {}
@@ -163,10 +138,43 @@ impl Bus for SocketCanBus {
                 }
             }
         }
+        Ok(None)
     }
 }
 
 impl SocketCanBus {
+    /// The next frame of any kind, the one kept behind a drop report
+    /// first; `None` once `deadline` has passed with none. Drops counted
+    /// since the last read are reported before the frame that came with
+    /// the count, which the next call returns.
+    fn next(&mut self, deadline: Instant) -> Result<Option<Received>, BusError> {
+        if let Some(received) = self.pending.take() {
+            return Ok(Some(received));
+        }
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            // poll() counts whole milliseconds; round up so that a short
+            // remainder sleeps instead of spinning.
+            let wait = Duration::from_millis(left.as_micros().div_ceil(1000) as u64);
+            match self.read(wait).map_err(|e| self.io(e))? {
+                Some((received, drops)) => {
+                    let dropped = drops.wrapping_sub(self.kernel_drops);
+                    if dropped == 0 {
+                        return Ok(Some(received));
+                    }
+                    self.kernel_drops = drops;
+                    self.pending = Some(received);
+                    return Err(BusError::RxDropped {
+                        iface: self.iface.clone(),
+                        dropped,
+                    });
+                }
+                None if Instant::now() >= deadline => return Ok(None),
+                None => {}
+            }
+        }
+    }
+
     /// One frame and the kernel's drop count read with it, waiting up to
     /// `wait`; `None` when none came (or a signal interrupted the wait).
     /// The count comes with each frame as it stood when the frame was
