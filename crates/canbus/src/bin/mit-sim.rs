@@ -32,6 +32,16 @@ use canbus::{BusError, SocketCanBus};
 use clap::Parser;
 use nix::sys::signal::{SigSet, Signal};
 
+/// A line for standard error, written as far as it can be: `eprintln!`
+/// panics when standard error is a pipe whose reader has gone
+/// (`mit-sim ... 2>&1 | tee`, the `tee` killed), and the process then
+/// ended with a panic's 101 instead of the exit code of its stop.
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     version,
@@ -140,7 +150,7 @@ fn drivers(
 /// Prints the physics summary and writes it where `--summary` says.
 #[cfg(feature = "physics")]
 fn finish(args: &Args, physics: &Physics) -> Result<(), (u8, String)> {
-    eprintln!("mit-sim: physics: {}", physics.summary());
+    note!("mit-sim: physics: {}", physics.summary());
     match &args.summary {
         Some(path) => physics
             .write_summary(path)
@@ -204,7 +214,7 @@ fn main() -> ExitCode {
     match run(&args) {
         Ok(code) => code,
         Err((code, msg)) => {
-            eprintln!("mit-sim: error: {msg}");
+            note!("mit-sim: error: {msg}");
             ExitCode::from(code)
         }
     }
@@ -297,7 +307,7 @@ fn run(args: &Args) -> Result<ExitCode, (u8, String)> {
     }
     for (j, d) in map.joints.iter().zip(server.drivers()) {
         let s = d.stats();
-        eprintln!(
+        note!(
             "mit-sim: {:<16} id {:>3}: {} frames, {} commands, {} enter, {} exit, {} zero, {} malformed, {} watchdog",
             j.name,
             j.can_id,
@@ -311,7 +321,7 @@ fn run(args: &Args) -> Result<ExitCode, (u8, String)> {
         );
     }
     if let Some(e) = &server.stats().last_error_frame {
-        eprintln!(
+        note!(
             "mit-sim: {} error frames, last: {e}",
             server.stats().error_frames
         );
@@ -322,7 +332,7 @@ fn run(args: &Args) -> Result<ExitCode, (u8, String)> {
         }
         Err(e) => Err((EXIT_FAULT, format!("bus failed, stopped: {e}"))),
         Ok(()) if got.load(Ordering::SeqCst) == Signal::SIGINT as i32 => {
-            eprintln!("mit-sim: interrupted (SIGINT), stopped");
+            note!("mit-sim: interrupted (SIGINT), stopped");
             Ok(ExitCode::from(EXIT_INTERRUPTED))
         }
         Ok(()) => Ok(ExitCode::SUCCESS),
