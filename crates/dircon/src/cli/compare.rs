@@ -5,7 +5,6 @@
 use super::Failure;
 use super::console::outln;
 use super::plan::{PlanInputs, check_converged, write};
-use anyhow::anyhow;
 use clap::Args;
 use dircon::gait::GaitKind;
 use dircon::plan::Summary;
@@ -76,11 +75,7 @@ pub fn run(args: CompareArgs) -> Result<(), Failure> {
     bar.finish_and_clear();
     let (s, b) = (&symmetric.summary, &baseline.summary);
     let comparison = json!({ "symmetric": s, "baseline": b });
-    let path = args.out.join("compare.json");
-    let text =
-        serde_json::to_string_pretty(&comparison).map_err(|e| Failure::Internal(e.into()))?;
-    std::fs::write(&path, &text)
-        .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))?;
+    let (path, text) = super::write_json(&args.out, "compare.json", &comparison)?;
     if args.json {
         outln!("{text}")?;
     } else {

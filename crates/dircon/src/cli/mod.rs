@@ -1,5 +1,6 @@
 //! Subcommands and the mapping of failures to exit codes.
 
+mod bench;
 mod compare;
 pub(crate) mod console;
 mod model;
@@ -31,6 +32,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Plan one gait from many seeds and tabulate convergence and solve times.
     Sweep(sweep::SweepArgs),
+    /// The planner's speed benchmark: the walking guess planned again and again, then the seeds.
+    Bench(bench::BenchArgs),
 }
 
 /// Why a command failed; each kind has its exit code.
@@ -72,7 +75,23 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Model(args) => model::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Bench(args) => bench::run(args),
     }
+}
+
+/// Writes `value` as pretty JSON into `dir/name` (making `dir`); returns
+/// the path and the text, for `--json` to print.
+pub(crate) fn write_json(
+    dir: &std::path::Path,
+    name: &str,
+    value: &serde_json::Value,
+) -> Result<(std::path::PathBuf, String), Failure> {
+    let path = dir.join(name);
+    let text = format!("{value:#}");
+    std::fs::create_dir_all(dir)
+        .and_then(|()| std::fs::write(&path, format!("{text}\n")))
+        .map_err(|e| Failure::BadInput(anyhow::anyhow!("cannot write {}: {e}", path.display())))?;
+    Ok((path, text))
 }
 
 #[cfg(test)]

@@ -100,7 +100,7 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
         bar.set_message(format!("writing the files of {gait}"));
         let summary = summary_json(&outcome.report, path, &config, &args)?;
         let dir = args.out.join(name);
-        write_summary(&dir, &summary)?;
+        super::write_json(&dir, "summary.json", &summary)?;
         files.extend(write_outputs(&dir, &urdf, name, path, &outcome)?);
         reports.push((*name, summary, outcome.report));
     }
@@ -193,13 +193,6 @@ fn summary_json(
         map.insert("friction".into(), config.friction.into());
     }
     Ok(value)
-}
-
-fn write_summary(dir: &Path, summary: &serde_json::Value) -> Result<(), Failure> {
-    let path = dir.join("summary.json");
-    std::fs::create_dir_all(dir)
-        .and_then(|()| std::fs::write(&path, format!("{summary:#}\n")))
-        .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))
 }
 
 /// The run's MCAP log (`sim.mcap`, the runtime's topics), the paper's

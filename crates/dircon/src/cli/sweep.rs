@@ -30,15 +30,43 @@ pub struct SweepArgs {
     /// Plan the original-DIRCON gait instead of the symmetric one.
     #[arg(long)]
     pub baseline: bool,
-    /// Where seeds.json goes.
+    #[command(flatten)]
+    pub report: ReportArgs,
+}
+
+/// Where a command of many plans writes its JSON report, and what it
+/// prints: `sweep` and `bench`.
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// Where the report goes (sweep: seeds.json, bench: bench.json).
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
-    /// Print seeds.json on stdout instead of the table.
+    /// Print the report on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
     /// Print nothing but errors and --json (no bar, no table).
     #[arg(long)]
     pub quiet: bool,
+}
+
+impl ReportArgs {
+    /// Writes `report` as `name` and prints it (`--json`) or the `table`
+    /// (unless `--quiet`); returns the file's path.
+    pub fn emit(
+        &self,
+        name: &str,
+        report: &Value,
+        table: impl FnOnce() -> String,
+    ) -> Result<PathBuf, Failure> {
+        let (path, text) = super::write_json(&self.out, name, report)?;
+        if self.json {
+            outln!("{text}")?;
+        } else if !self.quiet {
+            console::print(table())?;
+            outln!("  wrote {}", path.display())?;
+        }
+        Ok(path)
+    }
 }
 
 /// The most seeds one sweep takes (each solve takes seconds).
@@ -80,7 +108,7 @@ impl FromStr for Seeds {
 }
 
 /// Median, least and largest of `v` (not empty).
-fn spread(v: &[f64]) -> (f64, f64, f64) {
+pub(super) fn spread(v: &[f64]) -> (f64, f64, f64) {
     let mut v = v.to_vec();
     v.sort_by(f64::total_cmp);
     let n = v.len();
@@ -94,7 +122,7 @@ fn spread(v: &[f64]) -> (f64, f64, f64) {
 
 /// `seeds.json`: each seed's summary (the keys of summary.json) with its
 /// seed, and the totals.
-fn report(gait: &str, runs: &[(u64, Summary)]) -> Result<Value, Failure> {
+pub(super) fn report(gait: &str, runs: &[(u64, Summary)]) -> Result<Value, Failure> {
     let mut seeds = Vec::new();
     for (seed, summary) in runs {
         let mut v = serde_json::to_value(summary).map_err(|e| Failure::Internal(e.into()))?;
@@ -149,6 +177,32 @@ fn table(report: &Value, runs: &[(u64, Summary)]) -> String {
     s
 }
 
+/// Plans from each start (`None`: the walking guess, `Some(seed)`: the
+/// seeded one) and keeps the summaries, with a progress bar on standard
+/// error when `shown`.
+pub(super) fn plan_each(
+    urdf: &str,
+    options: &PlanOptions,
+    starts: &[Option<u64>],
+    shown: bool,
+) -> Result<Vec<Summary>, Failure> {
+    let bar = super::progress::bar(starts.len() as u64, shown);
+    let mut summaries: Vec<Summary> = Vec::with_capacity(starts.len());
+    for &seed in starts {
+        let converged = summaries.iter().filter(|s| s.converged).count();
+        let start = seed.map_or("the walking guess".to_string(), |s| format!("seed {s}"));
+        bar.set_message(format!("planning {start} ({converged} converged so far)"));
+        let options = PlanOptions {
+            seed,
+            ..options.clone()
+        };
+        summaries.push(solve(urdf, &options)?.summary);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(summaries)
+}
+
 pub fn run(args: SweepArgs) -> Result<(), Failure> {
     let (kind, gait) = match args.baseline {
         true => (GaitKind::Baseline, "baseline"),
@@ -157,34 +211,13 @@ pub fn run(args: SweepArgs) -> Result<(), Failure> {
     // Iteration tables of many solves would bury the table: the bar is
     // the progress.
     let (urdf, options) = args.problem.load(kind, None, Verbosity::Quiet)?;
-    let bar = super::progress::bar(args.seeds.0.len() as u64, !args.quiet);
-    let (mut runs, mut converged) = (Vec::new(), 0);
-    for &seed in &args.seeds.0 {
-        bar.set_message(format!(
-            "planning seed {seed} ({converged} converged so far)"
-        ));
-        let seeded = PlanOptions {
-            seed: Some(seed),
-            ..options.clone()
-        };
-        let summary = solve(&urdf, &seeded)?.summary;
-        converged += summary.converged as usize;
-        runs.push((seed, summary));
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
+    let starts: Vec<Option<u64>> = args.seeds.0.iter().map(|&s| Some(s)).collect();
+    let summaries = plan_each(&urdf, &options, &starts, !args.report.quiet)?;
+    let runs: Vec<(u64, Summary)> = args.seeds.0.iter().copied().zip(summaries).collect();
     let report = report(gait, &runs)?;
-    let path = args.out.join("seeds.json");
-    let text = format!("{report:#}");
-    std::fs::create_dir_all(&args.out)
-        .and_then(|()| std::fs::write(&path, format!("{text}\n")))
-        .map_err(|e| Failure::BadInput(anyhow!("cannot write {}: {e}", path.display())))?;
-    if args.json {
-        outln!("{text}")?;
-    } else if !args.quiet {
-        console::print(table(&report, &runs))?;
-        outln!("  wrote {}", path.display())?;
-    }
+    let path = args
+        .report
+        .emit("seeds.json", &report, || table(&report, &runs))?;
     let failed = &report["failed_seeds"];
     match failed.as_array().map_or(0, Vec::len) {
         0 => Ok(()),
