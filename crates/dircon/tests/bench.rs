@@ -1,5 +1,6 @@
 //! `dircon bench`: the walking guess's repeated plans, the seeds, the
-//! target, and exit 3 when a plan does not converge. The test checks the
+//! target, each plan a `dircon plan` of its own, and exit 3 when a plan
+//! does not converge. The test checks the
 //! shape of the output and the target's verdict against the figures, not
 //! the planner's speed (BENCHMARKS.md has that).
 
@@ -87,4 +88,23 @@ fn converged_plans_report_the_target_from_their_figures() {
     assert_eq!(v["target"]["met"], met, "{v}");
     let verdict = if met { ": met" } else { ": not met" };
     assert!(text.contains(verdict), "{text}");
+    // Each plan ran as `dircon plan`, in a process of its own: the last
+    // one's files are there.
+    let last: Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{dir}/bench-plans/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        last["solve_seconds"],
+        v["seeds"]["seeds"][0]["solve_seconds"]
+    );
+}
+
+#[test]
+fn a_missing_configuration_is_exit_2_naming_it() {
+    let dir = out_dir("bad");
+    let out = bench(&["--config", "no-such-gait.toml", "--out", &dir]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("no-such-gait.toml"), "{err}");
 }

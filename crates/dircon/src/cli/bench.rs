@@ -1,23 +1,26 @@
 //! `dircon bench`: the planner's speed benchmark in one command. The gait
 //! from the walking guess (what `dircon plan` plans) `--repeats` times,
 //! for the median and spread of its solve time and where the time went,
-//! then each seed of `--seeds` once, as `dircon sweep` plans them. Printed
-//! as a table and written as `out/bench.json`, with the speed target said
-//! met or not.
+//! then each seed of `--seeds` once. Printed as a table and written as
+//! `out/bench.json`, with the speed target said met or not.
 //!
-//! A benchmark, not a test: the machine's load and mode move the figures
-//! (BENCHMARKS.md), so it reports and does not fail on them. As `sweep`,
-//! it exits 3 when a plan did not converge, after the table and the file.
+//! Every plan is a `dircon plan` of its own process, as a user runs it: a
+//! second solve in the same process was 10-12 % faster on the gait, its
+//! memory already paged in (some 15,000 page faults and 40 ms of system
+//! time in a first solve, BENCHMARKS.md), and would flatter the figures.
+//!
+//! A benchmark, not a test: the machine's load and mode move the figures,
+//! so it reports and does not fail on them. As `sweep`, it exits 3 when a
+//! plan did not converge, after the table and the file.
 
 use super::Failure;
 use super::plan::Problem;
-use super::sweep::{ReportArgs, Seeds, plan_each, report, spread};
+use super::sweep::{ReportArgs, Seeds, report, spread};
 use anyhow::anyhow;
 use clap::Args;
-use dircon::gait::GaitKind;
-use dircon::plan::Summary;
-use dircon::sqp::Verbosity;
 use serde_json::{Value, json};
+use std::path::Path;
+use std::process::Command;
 
 /// The speed target of the symmetric gait (issue 8): the walking guess's
 /// median solve time below this, s ...
@@ -39,14 +42,19 @@ pub struct BenchArgs {
     pub report: ReportArgs,
 }
 
-/// The median of each part of the solve time over `runs`.
-fn split_medians(runs: &[Summary]) -> Value {
-    let median = |part: fn(&Summary) -> f64| spread(&runs.iter().map(part).collect::<Vec<_>>()).0;
+/// A number of a summary (NaN when missing).
+fn number(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+/// The median of each part of the solve time over the summaries `runs`.
+fn split_medians(runs: &[Value]) -> Value {
+    let median = |key: &str| spread(&runs.iter().map(|r| number(&r[key])).collect::<Vec<_>>()).0;
     json!({
-        "functions": median(|s| s.seconds_functions),
-        "qp_build": median(|s| s.seconds_qp_build),
-        "clarabel": median(|s| s.seconds_clarabel),
-        "faer": median(|s| s.seconds_faer),
+        "functions": median("seconds_functions"),
+        "qp_build": median("seconds_qp_build"),
+        "clarabel": median("seconds_clarabel"),
+        "faer": median("seconds_faer"),
     })
 }
 
@@ -57,26 +65,29 @@ fn target_met(all_converged: bool, median_s: f64, slowest_seed_s: f64) -> bool {
     all_converged && median_s < TARGET_MEDIAN_S && slowest_seed_s < TARGET_SLOWEST_SEED_S
 }
 
-/// `bench.json`: the walking guess's runs, the seeds' report (as
-/// `seeds.json`) and the target.
-fn bench_report(walking: &[Summary], seeds: &[(u64, Summary)]) -> Result<Value, Failure> {
-    let times: Vec<f64> = walking.iter().map(|s| s.solve_seconds).collect();
+/// `bench.json`: the walking guess's runs (their summaries), the seeds'
+/// report (as `seeds.json`) and the target.
+fn bench_report(walking: &[Value], seeds: &[u64], seeded: Vec<Value>) -> Value {
+    let times: Vec<f64> = walking
+        .iter()
+        .map(|s| number(&s["solve_seconds"]))
+        .collect();
     let (median, min, max) = spread(&times);
-    let seeds = report("symmetric", seeds)?;
-    let slowest = seeds["solve_seconds"]["max"].as_f64().unwrap_or(f64::NAN);
-    let converged = walking.iter().filter(|s| s.converged).count();
+    let seeds = report("symmetric", seeds, seeded);
+    let slowest = number(&seeds["solve_seconds"]["max"]);
+    let converged = walking.iter().filter(|s| s["converged"] == true).count();
     let all_converged = converged == walking.len() && seeds["failed_seeds"] == json!([]);
     let runs: Vec<Value> = walking
         .iter()
         .map(|s| {
             json!({
-                "converged": s.converged,
-                "iterations": s.iterations,
-                "solve_seconds": s.solve_seconds,
+                "converged": s["converged"],
+                "iterations": s["iterations"],
+                "solve_seconds": s["solve_seconds"],
             })
         })
         .collect();
-    Ok(json!({
+    json!({
         "walking_guess": {
             "repeats": walking.len(),
             "converged": converged,
@@ -90,7 +101,45 @@ fn bench_report(walking: &[Summary], seeds: &[(u64, Summary)]) -> Result<Value, 
             "slowest_seed_below_s": TARGET_SLOWEST_SEED_S,
             "met": target_met(all_converged, median, slowest),
         },
-    }))
+    })
+}
+
+/// One `dircon plan` in a process of its own (this binary), its files in
+/// `out`; its summary. A plan that did not converge still has one (exit
+/// 3); any other failure is the child's, with what it said.
+fn plan_in_own_process(problem: &Problem, seed: Option<u64>, out: &Path) -> Result<Value, Failure> {
+    let exe = std::env::current_exe()
+        .map_err(|e| Failure::Internal(anyhow!("cannot find this program to run it: {e}")))?;
+    let mut cmd = Command::new(exe);
+    cmd.args(["plan", "--json", "--out"]).arg(out);
+    cmd.args(["--max-iter", &problem.max_iter.to_string()]);
+    cmd.args(["--time-limit", &problem.time_limit.to_string()]);
+    if let Some(path) = &problem.config {
+        cmd.arg("--config").arg(path);
+    }
+    if let Some(path) = &problem.urdf {
+        cmd.arg("--urdf").arg(path);
+    }
+    if let Some(seed) = seed {
+        cmd.args(["--seed", &seed.to_string()]);
+    }
+    let child = cmd
+        .output()
+        .map_err(|e| Failure::Internal(anyhow!("cannot run dircon plan: {e}")))?;
+    let said = String::from_utf8_lossy(&child.stderr);
+    let summary = match child.status.code() {
+        Some(0 | 3) => serde_json::from_slice::<Value>(&child.stdout).ok(),
+        _ => None,
+    };
+    match (summary, child.status.code()) {
+        (Some(v), _) => Ok(v),
+        (None, Some(2)) => Err(Failure::BadInput(anyhow!("{}", said.trim()))),
+        (None, _) => Err(Failure::Internal(anyhow!(
+            "dircon plan ended with {}: {}",
+            child.status,
+            said.trim()
+        ))),
+    }
 }
 
 fn table(r: &Value) -> String {
@@ -145,23 +194,37 @@ fn table(r: &Value) -> String {
 }
 
 pub fn run(args: BenchArgs) -> Result<(), Failure> {
-    let (urdf, options) = args
-        .problem
-        .load(GaitKind::Symmetric, None, Verbosity::Quiet)?;
-    let shown = !args.report.quiet;
-    let walking = plan_each(&urdf, &options, &vec![None; args.repeats as usize], shown)?;
-    let starts: Vec<Option<u64>> = args.seeds.0.iter().map(|&s| Some(s)).collect();
-    let seeded = plan_each(&urdf, &options, &starts, shown)?;
-    let seeds: Vec<(u64, Summary)> = args.seeds.0.iter().copied().zip(seeded).collect();
-    let report = bench_report(&walking, &seeds)?;
+    // The inputs are read here first, so that a bad one is told once.
+    args.problem.load(
+        dircon::gait::GaitKind::Symmetric,
+        None,
+        dircon::sqp::Verbosity::Quiet,
+    )?;
+    let starts: Vec<Option<u64>> = std::iter::repeat_n(None, args.repeats as usize)
+        .chain(args.seeds.0.iter().map(|&s| Some(s)))
+        .collect();
+    let files = args.report.out.join("bench-plans");
+    let bar = super::progress::bar(starts.len() as u64, !args.report.quiet);
+    let mut summaries = Vec::with_capacity(starts.len());
+    for (k, &seed) in starts.iter().enumerate() {
+        let start = seed.map_or("the walking guess".to_string(), |s| format!("seed {s}"));
+        bar.set_message(format!("planning {start} ({} of {})", k + 1, starts.len()));
+        summaries.push(plan_in_own_process(&args.problem, seed, &files)?);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let seeded = summaries.split_off(args.repeats as usize);
+    let report = bench_report(&summaries, &args.seeds.0, seeded);
     let path = args.report.emit("bench.json", &report, || table(&report))?;
-    let failed = walking.iter().filter(|s| !s.converged).count()
-        + seeds.iter().filter(|(_, s)| !s.converged).count();
+    let failed = summaries.iter().filter(|s| s["converged"] != true).count()
+        + report["seeds"]["failed_seeds"]
+            .as_array()
+            .map_or(0, Vec::len);
     match failed {
         0 => Ok(()),
         n => Err(Failure::NotConverged(anyhow!(
             "{n} of {} plans did not converge (see {})",
-            walking.len() + seeds.len(),
+            starts.len(),
             path.display()
         ))),
     }

@@ -120,32 +120,35 @@ pub(super) fn spread(v: &[f64]) -> (f64, f64, f64) {
     (median, v[0], v[n - 1])
 }
 
-/// `seeds.json`: each seed's summary (the keys of summary.json) with its
-/// seed, and the totals.
-pub(super) fn report(gait: &str, runs: &[(u64, Summary)]) -> Result<Value, Failure> {
-    let mut seeds = Vec::new();
-    for (seed, summary) in runs {
-        let mut v = serde_json::to_value(summary).map_err(|e| Failure::Internal(e.into()))?;
+/// `seeds.json`: each seed's summary (`summaries`, the keys of
+/// summary.json) with its seed, and the totals.
+pub(super) fn report(gait: &str, seeds: &[u64], summaries: Vec<Value>) -> Value {
+    let number = |v: &Value, key: &str| v[key].as_f64().unwrap_or(f64::NAN);
+    let times: Vec<f64> = summaries
+        .iter()
+        .map(|v| number(v, "solve_seconds"))
+        .collect();
+    let (median, min, max) = spread(&times);
+    let failed: Vec<u64> = seeds
+        .iter()
+        .zip(&summaries)
+        .filter(|(_, v)| v["converged"] != true)
+        .map(|(seed, _)| *seed)
+        .collect();
+    let mut with_seeds = summaries;
+    for (v, seed) in with_seeds.iter_mut().zip(seeds) {
         if let Some(map) = v.as_object_mut() {
             map.insert("seed".into(), (*seed).into());
         }
-        seeds.push(v);
     }
-    let times: Vec<f64> = runs.iter().map(|(_, s)| s.solve_seconds).collect();
-    let (median, min, max) = spread(&times);
-    let failed: Vec<u64> = runs
-        .iter()
-        .filter(|(_, s)| !s.converged)
-        .map(|(seed, _)| *seed)
-        .collect();
-    Ok(json!({
+    json!({
         "gait": gait,
-        "count": runs.len(),
-        "converged": runs.len() - failed.len(),
+        "count": seeds.len(),
+        "converged": seeds.len() - failed.len(),
         "failed_seeds": failed,
         "solve_seconds": { "median": median, "min": min, "max": max },
-        "seeds": seeds,
-    }))
+        "seeds": with_seeds,
+    })
 }
 
 fn table(report: &Value, runs: &[(u64, Summary)]) -> String {
@@ -177,32 +180,6 @@ fn table(report: &Value, runs: &[(u64, Summary)]) -> String {
     s
 }
 
-/// Plans from each start (`None`: the walking guess, `Some(seed)`: the
-/// seeded one) and keeps the summaries, with a progress bar on standard
-/// error when `shown`.
-pub(super) fn plan_each(
-    urdf: &str,
-    options: &PlanOptions,
-    starts: &[Option<u64>],
-    shown: bool,
-) -> Result<Vec<Summary>, Failure> {
-    let bar = super::progress::bar(starts.len() as u64, shown);
-    let mut summaries: Vec<Summary> = Vec::with_capacity(starts.len());
-    for &seed in starts {
-        let converged = summaries.iter().filter(|s| s.converged).count();
-        let start = seed.map_or("the walking guess".to_string(), |s| format!("seed {s}"));
-        bar.set_message(format!("planning {start} ({converged} converged so far)"));
-        let options = PlanOptions {
-            seed,
-            ..options.clone()
-        };
-        summaries.push(solve(urdf, &options)?.summary);
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    Ok(summaries)
-}
-
 pub fn run(args: SweepArgs) -> Result<(), Failure> {
     let (kind, gait) = match args.baseline {
         true => (GaitKind::Baseline, "baseline"),
@@ -211,10 +188,28 @@ pub fn run(args: SweepArgs) -> Result<(), Failure> {
     // Iteration tables of many solves would bury the table: the bar is
     // the progress.
     let (urdf, options) = args.problem.load(kind, None, Verbosity::Quiet)?;
-    let starts: Vec<Option<u64>> = args.seeds.0.iter().map(|&s| Some(s)).collect();
-    let summaries = plan_each(&urdf, &options, &starts, !args.report.quiet)?;
-    let runs: Vec<(u64, Summary)> = args.seeds.0.iter().copied().zip(summaries).collect();
-    let report = report(gait, &runs)?;
+    let bar = super::progress::bar(args.seeds.0.len() as u64, !args.report.quiet);
+    let (mut runs, mut converged) = (Vec::new(), 0);
+    for &seed in &args.seeds.0 {
+        bar.set_message(format!(
+            "planning seed {seed} ({converged} converged so far)"
+        ));
+        let seeded = PlanOptions {
+            seed: Some(seed),
+            ..options.clone()
+        };
+        let summary = solve(&urdf, &seeded)?.summary;
+        converged += summary.converged as usize;
+        runs.push((seed, summary));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let values = runs
+        .iter()
+        .map(|(_, summary)| serde_json::to_value(summary))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| Failure::Internal(e.into()))?;
+    let report = report(gait, &args.seeds.0, values);
     let path = args
         .report
         .emit("seeds.json", &report, || table(&report, &runs))?;
