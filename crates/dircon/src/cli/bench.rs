@@ -4,10 +4,11 @@
 //! then each seed of `--seeds` once. Printed as a table and written as
 //! `out/bench.json`, with the speed target said met or not.
 //!
-//! Every plan is a `dircon plan` of its own process, as a user runs it: a
-//! second solve in the same process was 10-12 % faster on the gait, its
-//! memory already paged in (some 15,000 page faults and 40 ms of system
-//! time in a first solve, BENCHMARKS.md), and would flatter the figures.
+//! Every plan is a `dircon plan` of its own process, as a user runs it:
+//! later solves in one process were 13 % faster on the gait (medians of
+//! eight, 0.379 s against 0.436 s), their memory already paged in (a first
+//! solve takes some 15,000 page faults and 40 ms of system time,
+//! BENCHMARKS.md), and would flatter the figures.
 //!
 //! A benchmark, not a test: the machine's load and mode move the figures,
 //! so it reports and does not fail on them. As `sweep`, it exits 3 when a
@@ -145,7 +146,7 @@ fn plan_in_own_process(problem: &Problem, seed: Option<u64>, out: &Path) -> Resu
 fn table(r: &Value) -> String {
     let w = &r["walking_guess"];
     let seeds = &r["seeds"];
-    let f = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
+    let f = number;
     let t = &w["solve_seconds"];
     let parts = &w["split_seconds_median"];
     let slowest = seeds["seeds"].as_array().and_then(|all| {
