@@ -48,12 +48,7 @@ static A: Counting = Counting;
 
 /// Allocations made by the loop's thread over a whole run of `cycles`.
 fn allocations(map: &BusMap, traj: &TrajectoryFile, cycles: u32) -> u64 {
-    let settings = runtime::Settings {
-        cycles,
-        move_time: 0.1,
-        ramp_time: 0.1,
-        ..runtime::Settings::default()
-    };
+    let settings = quick_settings(cycles);
     let plan = Plan::new(map, traj, &settings.hold, "can.toml").unwrap();
     let bus = Loopback::new(map);
     let (log, rx) = runtime::log::channel(runtime::log::CHANNEL_CAPACITY);

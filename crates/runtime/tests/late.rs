@@ -20,12 +20,7 @@ use runtime::{Engine, Outcome, Plan, TrajectoryFile};
 fn a_reply_behind_a_drop_warning_is_read_as_late() {
     let map = bus_map();
     let traj = TrajectoryFile::parse(&gait_csv(&map), Path::new("t.csv")).unwrap();
-    let settings = runtime::Settings {
-        cycles: 1,
-        move_time: 0.1,
-        ramp_time: 0.1,
-        ..runtime::Settings::default()
-    };
+    let settings = quick_settings(1);
     let plan = Plan::new(&map, &traj, &settings.hold, "can.toml").unwrap();
     // Well into the stream, where every reply differs from the one before.
     let bus = Loopback::new(&map).holding_reply(40 * map.joints.len() as u64 + 3);
