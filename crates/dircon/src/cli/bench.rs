@@ -16,7 +16,7 @@
 
 use super::Failure;
 use super::plan::Problem;
-use super::sweep::{ReportArgs, Seeds, report, spread};
+use super::sweep::{ReportArgs, Seeds, number, report, spread};
 use anyhow::anyhow;
 use clap::Args;
 use serde_json::{Value, json};
@@ -41,11 +41,6 @@ pub struct BenchArgs {
     pub seeds: Seeds,
     #[command(flatten)]
     pub report: ReportArgs,
-}
-
-/// A number of a summary (NaN when missing).
-fn number(v: &Value) -> f64 {
-    v.as_f64().unwrap_or(f64::NAN)
 }
 
 /// The median of each part of the solve time over the summaries `runs`.
@@ -217,10 +212,12 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     let seeded = summaries.split_off(args.repeats as usize);
     let report = bench_report(&summaries, &args.seeds.0, seeded);
     let path = args.report.emit("bench.json", &report, || table(&report))?;
-    let failed = summaries.iter().filter(|s| s["converged"] != true).count()
+    let walking = &report["walking_guess"];
+    let failed = walking["repeats"].as_u64().unwrap_or(0)
+        - walking["converged"].as_u64().unwrap_or(0)
         + report["seeds"]["failed_seeds"]
             .as_array()
-            .map_or(0, Vec::len);
+            .map_or(0, |f| f.len() as u64);
     match failed {
         0 => Ok(()),
         n => Err(Failure::NotConverged(anyhow!(

@@ -120,13 +120,17 @@ pub(super) fn spread(v: &[f64]) -> (f64, f64, f64) {
     (median, v[0], v[n - 1])
 }
 
+/// A number of a JSON summary (NaN when missing).
+pub(super) fn number(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
 /// `seeds.json`: each seed's summary (`summaries`, the keys of
 /// summary.json) with its seed, and the totals.
 pub(super) fn report(gait: &str, seeds: &[u64], summaries: Vec<Value>) -> Value {
-    let number = |v: &Value, key: &str| v[key].as_f64().unwrap_or(f64::NAN);
     let times: Vec<f64> = summaries
         .iter()
-        .map(|v| number(v, "solve_seconds"))
+        .map(|v| number(&v["solve_seconds"]))
         .collect();
     let (median, min, max) = spread(&times);
     let failed: Vec<u64> = seeds
